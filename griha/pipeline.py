@@ -76,6 +76,7 @@ __all__ = [
     "needs_depth",
     "load_inputs",
     "observe_frames",
+    "line_manhattan_angle",
     "solve_rooms",
     "place_doors",
     "make_plan",
@@ -146,6 +147,14 @@ class PlanOptions:
             floor boundary into wall segments by geometry (axis-aligned runs in the building's
             Manhattan frame, see :mod:`griha.geometry.runs`). None: on for model layouts
             (whose wall-wall splits are unreliable), off for oracle layouts.
+        manhattan: where the building's Manhattan angle comes from: ``"boundary"``, the
+            directions of the photos' wall-floor boundaries in the plan (exact with true
+            layouts); ``"lines"``, the photos' straight edges (OpenCV's line segment detector)
+            read as horizontal world lines through the gravity-aligned poses (see
+            :mod:`griha.geometry.vanishing`; needs no layout, so it does not inherit a layout
+            network's errors; falls back to ``"boundary"`` with a warning when the photos have
+            too few edges). None: ``"lines"`` for the floor-plane method with model layouts,
+            ``"boundary"`` otherwise.
     """
 
     local: bool = True
@@ -168,6 +177,7 @@ class PlanOptions:
     yaw_correction: Literal["photo", "room", "none"] = "room"
     register_doors: bool = True
     resplit_walls: bool | None = None
+    manhattan: Literal["boundary", "lines"] | None = None
 
     def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
         """The options with method (and layout source) defaults filled in."""
@@ -178,6 +188,8 @@ class PlanOptions:
             boundary=(method == "paper") if self.boundary is None else self.boundary,
             shared_walls=(method == "floorplane") if self.shared_walls is None
             else self.shared_walls,
+            manhattan=("lines" if method == "floorplane" and layout == "model" else "boundary")
+            if self.manhattan is None else self.manhattan,
         )
 
 
@@ -511,12 +523,14 @@ def _room_floors(capture: Capture, heights: dict[str, float | None]) -> dict[str
 
 
 def observe_frames(
-    capture: Capture, inputs: Inputs, method: Method, options: PlanOptions
+    capture: Capture, inputs: Inputs, method: Method, options: PlanOptions,
+    *, theta: float | None = None,
 ) -> dict[str, FrameObservation]:
     """Stage 2: each photo's wall-floor boundary in plan coordinates.
 
     Photos without a visible wall-floor boundary are kept with a warning and contribute
-    nothing.
+    nothing. ``theta`` (radians): the building's Manhattan angle when known beforehand (see
+    :func:`line_manhattan_angle`); None: from the boundaries.
     """
     obs: dict[str, FrameObservation] = {}
     for f in capture.frames:
@@ -574,7 +588,8 @@ def observe_frames(
         obs[f.id] = o
     if method == "floorplane" and options.resplit_walls and any(o.segments for o in obs.values()):
         polys = {fid: _boundary_plan_points(o, inputs) for fid, o in obs.items()}
-        theta = _tangent_angle(list(polys.values()))
+        if theta is None:
+            theta = _tangent_angle(list(polys.values()))
         for fid, o in obs.items():
             _resplit_segments(o, polys[fid], theta, options)
     return obs
@@ -664,6 +679,35 @@ def _manhattan_angle(obs: dict[str, FrameObservation]) -> float:
     return dominant_direction(angles, weights)
 
 
+def line_manhattan_angle(
+    capture: Capture, *, min_segments: int = 20
+) -> tuple[float | None, int]:
+    """The building's Manhattan angle from the straight edges in all photos.
+
+    Each photo's line segments (:func:`griha.models.layout_lines.detect_segments`) are read as
+    horizontal world lines through its pose (:func:`griha.geometry.vanishing.
+    horizontal_directions`); their plan angles, weighted by length, give the angle
+    (:func:`griha.geometry.manhattan.dominant_direction`).
+
+    Returns:
+        ``(theta, n)``: radians (None when fewer than ``min_segments`` segments were usable)
+        and the number of segments used.
+    """
+    from griha.geometry.vanishing import horizontal_directions
+    from griha.models.layout_lines import detect_segments
+
+    angles, weights = [], []
+    for f in capture.frames:
+        a, w = horizontal_directions(detect_segments(capture.load_image(f)), f.intrinsics.K,
+                                     f.pose.q)  # fmt: skip
+        angles.append(a)
+        weights.append(w)
+    a, w = np.concatenate(angles), np.concatenate(weights)
+    if a.size < min_segments:
+        return None, int(a.size)
+    return dominant_direction(a, w), int(a.size)
+
+
 def path_lengths(capture: Capture) -> dict[str, float]:
     """Per frame id, the length of the path (metres) from the first photo, in capture order.
 
@@ -695,7 +739,7 @@ def _room_segments(
 
 def solve_rooms(
     capture: Capture, obs: dict[str, FrameObservation], method: Method, options: PlanOptions,
-    *, calibrate_floor: bool | None = None,
+    *, calibrate_floor: bool | None = None, theta: float | None = None,
 ) -> tuple[list[RoomReport], float, list[str]]:
     """Stage 3: room polygons, then the global steps.
 
@@ -707,12 +751,15 @@ def solve_rooms(
         calibrate_floor: floor-plane: self-calibrate each room's floor height (see
             :mod:`griha.geometry.floorcal`). None: when ``options.floor == "calibrate"``
             (:func:`make_plan` passes False when the floor came from depth).
+        theta: the building's Manhattan angle (radians) when known beforehand (see
+            :func:`line_manhattan_angle`); None: from the observations.
 
     Returns:
         ``(reports, theta, warnings)``: per-room reports in capture order, the Manhattan angle
         (radians) and capture-level warnings.
     """
-    theta = _manhattan_angle(obs)
+    if theta is None:
+        theta = _manhattan_angle(obs)
     if calibrate_floor is None:
         calibrate_floor = options.floor == "calibrate"
     warnings: list[str] = []
@@ -888,11 +935,18 @@ def make_plan(
     t_geo, cpu_geo = time.perf_counter(), time.process_time()
     from threadpoolctl import threadpool_limits
 
+    theta0, pre_warnings = None, []
+    if opts.manhattan == "lines":
+        theta0, n_lines = line_manhattan_angle(capture)
+        if theta0 is None:
+            pre_warnings.append(f"only {n_lines} straight edges in the photos: the Manhattan "
+                                "angle comes from the wall-floor boundaries")
     with threadpool_limits(1):  # threads cost far more than they save on a few hundred points
-        obs = observe_frames(capture, inputs, method, opts)
+        obs = observe_frames(capture, inputs, method, opts, theta=theta0)
     reports, theta, warnings = solve_rooms(
-        capture, obs, method, opts,
+        capture, obs, method, opts, theta=theta0,
         calibrate_floor=opts.floor == "calibrate" and inputs.floor_y_source == "capture")
+    warnings = pre_warnings + warnings
     door_ests = (place_doors(capture, inputs, reports, method, obs, theta,
                              register=opts.register_doors) if doors != "none" else [])
     geometry = time.perf_counter() - t_geo

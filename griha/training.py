@@ -7,9 +7,10 @@ callbacks), never read Hydra's global state.
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
+from pathlib import Path
 from typing import Any
 
-__all__ = ["instantiate_group", "scalar_metrics", "best_checkpoint"]
+__all__ = ["instantiate_group", "scalar_metrics", "best_checkpoint", "load_net_weights"]
 
 
 def instantiate_group(group: Mapping[str, Any] | None) -> list[Any]:
@@ -40,3 +41,21 @@ def best_checkpoint(callbacks: Iterable[Any]) -> str:
 
     return next((c.best_model_path for c in callbacks
                  if isinstance(c, ModelCheckpoint) and c.best_model_path), "")  # fmt: skip
+
+
+def load_net_weights(net: Any, path: str | Path) -> None:
+    """Load a Lightning checkpoint (``net.*`` keys) or an exported weights file into ``net``."""
+    import torch
+
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"init_weights: {path} is not a file")
+    blob = torch.load(path, map_location="cpu", weights_only=False)
+    state = blob.get("state_dict", blob) if isinstance(blob, dict) else blob
+    if any(k.startswith("net.") for k in state):
+        state = {k[4:]: v for k, v in state.items() if k.startswith("net.")}
+    state = {k: v.float() if v.is_floating_point() else v for k, v in state.items()}
+    try:
+        net.load_state_dict(state)
+    except RuntimeError as exc:
+        raise ValueError(f"init_weights: {path} does not fit this network ({exc})") from exc

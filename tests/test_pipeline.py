@@ -200,3 +200,27 @@ def test_model_inputs_are_batched(square, monkeypatch):
     assert calls == [("layout", n), ("doors", n)]
     assert result.plan.room("room").area == pytest.approx(12.0, rel=0.005)
     assert len(result.plan.doors) == 1  # the low-score box is ignored
+
+
+def test_manhattan_angle_from_straight_edges_on_the_bundled_sample():
+    """Edges read as horizontal world lines give the building's axes without any layout."""
+    from pathlib import Path
+
+    from griha.pipeline import line_manhattan_angle
+
+    cap = read_capture(Path(__file__).resolve().parents[1] / "data" / "samples" / "offices")
+    theta, n = line_manhattan_angle(cap)
+    assert n >= 100
+    exact = make_plan(cap, doors="none").theta  # true layouts: the boundaries' own directions
+    diff = np.degrees(np.angle(np.exp(4j * (theta - exact)))) / 4  # modulo 90 degrees
+    assert abs(diff) < 1.0
+    res = make_plan(cap, doors="none", options=PlanOptions(manhattan="lines"))
+    assert res.theta == pytest.approx(theta)
+    assert _score(res, cap.root).area_mape < 5.0
+
+
+def test_too_few_edges_fall_back_to_the_boundaries(square):
+    """The fixture's flat-shaded photos have no edges: a warning, and the boundaries' angle."""
+    res = make_plan(read_capture(square), options=PlanOptions(manhattan="lines"))
+    assert res.warnings[0].startswith("only 0 straight edges in the photos")
+    assert res.plan.room("room").area == pytest.approx(12.0, rel=0.005)

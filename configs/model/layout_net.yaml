@@ -2,6 +2,7 @@
 _target_: griha.models.layout_module.LayoutModule
 use_room_type_head: true   # fit the template of the head's room type (else judged from maps)
 n_overlays: 4
+init_weights: null        # a checkpoint or exported weights file to start from (continued training)
 net:
   _target_: griha.models.nets.layoutnet.LayoutNet
   in_channels: 3           # 3: RGB; 6: RGB + Manhattan line maps (set data.lines=true)

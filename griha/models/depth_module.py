@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -13,6 +12,7 @@ from lightning.pytorch import LightningModule
 from torch import nn
 
 from griha.models.losses.depth import DenseDepthLoss
+from griha.training import load_net_weights
 
 __all__ = ["DepthModule", "LOG_KEYS", "downsample_depth", "load_net_weights"]
 
@@ -42,22 +42,6 @@ def downsample_depth(
     d = F.interpolate(depth, size=size, mode="nearest")
     m = F.interpolate(mask.to(depth.dtype), size=size, mode="nearest") > 0.5
     return d, m
-
-
-def load_net_weights(net: nn.Module, path: str | Path) -> None:
-    """Load a Lightning checkpoint (``net.*`` keys) or an exported weights file into ``net``."""
-    path = Path(path)
-    if not path.is_file():
-        raise FileNotFoundError(f"init_weights: {path} is not a file")
-    blob = torch.load(path, map_location="cpu", weights_only=False)
-    state = blob.get("state_dict", blob) if isinstance(blob, dict) else blob
-    if any(k.startswith("net.") for k in state):
-        state = {k[4:]: v for k, v in state.items() if k.startswith("net.")}
-    state = {k: v.float() if v.is_floating_point() else v for k, v in state.items()}
-    try:
-        net.load_state_dict(state)
-    except RuntimeError as exc:
-        raise ValueError(f"init_weights: {path} does not fit this network ({exc})") from exc
 
 
 def colourise(depth: np.ndarray, max_depth: float = 10.0, cmap: str = "magma_r") -> np.ndarray:

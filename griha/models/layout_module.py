@@ -14,6 +14,7 @@ from torch import nn
 from griha.data.layout_targets import layout_corners
 from griha.metrics.layout import boundary_pixel_error, lsun_corner_error, lsun_pixel_error
 from griha.models.layout_post import fit_layout
+from griha.training import load_net_weights
 
 __all__ = ["LayoutModule", "LOG_KEYS", "export_layout_weights", "overlay"]
 
@@ -52,6 +53,8 @@ class LayoutModule(L.LightningModule):
         use_room_type_head: fit the template of the head's room type (else judge it from the
             boundary maps) in validation and test.
         n_overlays: overlays logged to TensorBoard per validation epoch.
+        init_weights: optional Lightning checkpoint or exported weights file
+            (``data/weights/layout.pt``) to start from (continued training, fine-tuning).
     """
 
     def __init__(
@@ -62,6 +65,7 @@ class LayoutModule(L.LightningModule):
         scheduler: Callable[..., Any] | None = None,
         use_room_type_head: bool = True,
         n_overlays: int = 4,
+        init_weights: str | None = None,
     ) -> None:
         super().__init__()
         self.save_hyperparameters(ignore=["net", "loss"])
@@ -71,6 +75,8 @@ class LayoutModule(L.LightningModule):
         self.scheduler_factory = scheduler
         self.use_room_type_head = use_room_type_head
         self.n_overlays = n_overlays
+        if init_weights:
+            load_net_weights(self.net, init_weights)
 
     def forward(self, x: torch.Tensor) -> dict[str, torch.Tensor]:
         """Network logits (see :class:`LayoutNet`)."""

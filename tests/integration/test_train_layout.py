@@ -44,12 +44,32 @@ def _cfg(tmp_path, synth_root, overrides):
 @pytest.mark.parametrize("exp", [None, *EXPERIMENTS])
 def test_fast_dev_run(tmp_path, synth_root, exp):
     overrides = ([f"+exp={exp}"] if exp else []) + TINY + ["trainer.fast_dev_run=true"]
-    metrics = _train_module().run(_cfg(tmp_path, synth_root, overrides))
+    cfg = _cfg(tmp_path, synth_root, overrides)
+    if cfg.model.get("init_weights"):
+        # continued training: start from weights of the tiny network (the bundled file
+        # fits only the full-size one), which also exercises the loading path
+        from hydra.utils import instantiate
+
+        start = tmp_path / "start.pt"
+        torch.save({"state_dict": instantiate(cfg.model.net).state_dict()}, start)
+        cfg = _cfg(tmp_path, synth_root, [*overrides, f"model.init_weights={start}"])
+    metrics = _train_module().run(cfg)
     assert "test/pixel_error" in metrics and 0.0 <= metrics["test/pixel_error"] <= 1.0
     weights = tmp_path / "run" / "weights" / "layout.pt"
     state = torch.load(weights, map_location="cpu", weights_only=False)
     assert all(v.dtype == torch.float16 for v in state["state_dict"].values())
     assert (tmp_path / "run" / "run.json").is_file()
+
+
+def test_init_weights_must_fit_the_network(tmp_path, synth_root):
+    from hydra.utils import instantiate
+
+    cfg = _cfg(tmp_path, synth_root, TINY)
+    other = instantiate(cfg.model.net, width_mult=0.0625)
+    torch.save({"state_dict": other.state_dict()}, tmp_path / "other.pt")
+    cfg = _cfg(tmp_path, synth_root, [*TINY, f"model.init_weights={tmp_path / 'other.pt'}"])
+    with pytest.raises(ValueError, match="does not fit this network"):
+        instantiate(cfg.model)
 
 
 def test_two_step_runs_are_deterministic(tmp_path, synth_root):
