@@ -68,7 +68,7 @@ def test_init_weights_must_fit_the_network(tmp_path, synth_root):
     other = instantiate(cfg.model.net, width_mult=0.0625)
     torch.save({"state_dict": other.state_dict()}, tmp_path / "other.pt")
     cfg = _cfg(tmp_path, synth_root, [*TINY, f"model.init_weights={tmp_path / 'other.pt'}"])
-    with pytest.raises(ValueError, match="does not fit this network"):
+    with pytest.raises(Exception, match="does not fit this network"):  # Hydra wraps the ValueError
         instantiate(cfg.model)
 
 
