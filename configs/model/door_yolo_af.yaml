@@ -27,3 +27,4 @@ nms_iou: 0.6
 log_images: 4
 curve_csv: ${paths.output_dir}/curve.csv
 time_budget_s: null   # see DoorDetectionModule: wall-time-aware cosine for shared machines
+init_weights: null    # a checkpoint or exported weights file to start from

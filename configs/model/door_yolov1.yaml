@@ -33,3 +33,4 @@ nms_iou: 0.5
 log_images: 4
 curve_csv: ${paths.output_dir}/curve.csv
 time_budget_s: null
+init_weights: null    # a checkpoint or exported weights file to start from

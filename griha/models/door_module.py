@@ -173,6 +173,8 @@ class DoorDetectionModule(L.LightningModule):
             elapsed / time_budget_s)``, so a run cut by the trainer's ``max_time`` still ends
             annealed (on a shared machine the step rate is unknown in advance). This makes the
             schedule depend on wall time, so such runs are not bit-reproducible.
+        init_weights: a checkpoint or exported weights file (``data/weights/door.pt``) to
+            start from (continued training, fine-tuning).
     """
 
     def __init__(
@@ -189,10 +191,15 @@ class DoorDetectionModule(L.LightningModule):
         log_images: int = 4,
         curve_csv: str | None = None,
         time_budget_s: float | None = None,
+        init_weights: str | None = None,
     ):
         super().__init__()
         self.save_hyperparameters(ignore=["net", "loss", "optimizer"])
         self.net, self.loss, self.optimizer_factory = net, loss, optimizer
+        if init_weights:  # continued training / fine-tuning (before the EMA copy is made)
+            from griha.training import load_net_weights
+
+            load_net_weights(self.net, init_weights)
         self.ema_net = copy.deepcopy(net).eval() if ema_decay > 0 else None
         if self.ema_net is not None:
             for p in self.ema_net.parameters():

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import cv2
 import numpy as np
+import torch
 import pytest
 from hydra import compose, initialize_config_dir
 
@@ -57,7 +58,18 @@ def _cfg(tmp_path: Path, exp: str | None, extra=(), capture_root: Path | None = 
     if exp is not None and "synth" in exp:
         overrides += [f"data.capture_roots=[{capture_root}]"]
     with initialize_config_dir(config_dir=str(REPO / "configs"), version_base="1.3"):
-        return compose("train_door", overrides=[*overrides, *extra])
+        cfg = compose("train_door", overrides=[*overrides, *extra])
+    if cfg.model.get("init_weights"):
+        # continued training: start from the tiny network's own weights (the bundled file
+        # fits only the full-size one), which also exercises the loading path
+        from hydra.utils import instantiate
+
+        start = tmp_path / "start.pt"
+        torch.save({"state_dict": instantiate(cfg.model.net).state_dict()}, start)
+        with initialize_config_dir(config_dir=str(REPO / "configs"), version_base="1.3"):
+            cfg = compose("train_door", overrides=[*overrides, *extra,
+                                                   f"model.init_weights={start}"])
+    return cfg
 
 
 @pytest.mark.parametrize("exp", [None, *EXPS])
