@@ -155,6 +155,11 @@ class PlanOptions:
             network's errors; falls back to ``"boundary"`` with a warning when the photos have
             too few edges). None: ``"lines"`` for the floor-plane method with model layouts,
             ``"boundary"`` otherwise.
+        wall_support: floor-plane: how the wall on each side of a room is chosen among its
+            photos' segments: ``"consensus"`` (default), the offset that most photos agree on
+            (within 15 cm + 3 % of the distance; see
+            :func:`griha.geometry.walls.fit_room_rectangle`); ``"points"``, the group of
+            nearby offsets (single linkage) with the most boundary points.
     """
 
     local: bool = True
@@ -178,6 +183,7 @@ class PlanOptions:
     register_doors: bool = True
     resplit_walls: bool | None = None
     manhattan: Literal["boundary", "lines"] | None = None
+    wall_support: Literal["points", "consensus"] = "consensus"
 
     def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
         """The options with method (and layout source) defaults filled in."""
@@ -630,9 +636,9 @@ def _resplit_segments(o: FrameObservation, poly, theta: float, options: PlanOpti
         seg = segment_from_points(o.frame.id, 100 + k, xy[idx], cam,
                                   min_points=options.min_segment_points)
         if seg is not None:
+            a = theta + axis * np.pi / 2
             # the run's direction is its Manhattan axis (a learned boundary's local
             # direction is far noisier than the building's frame)
-            a = theta + axis * np.pi / 2
             seg.line = Line(np.median(seg.points, axis=0), np.array([np.cos(a), np.sin(a)]))
             segs.append(seg)
     if segs:
@@ -793,7 +799,8 @@ def solve_rooms(
                 if rep.floor is not None and rep.floor.warning:
                     rep.warnings.append(f"room {room!r}: {rep.floor.warning}")
                 fit = fit_room_rectangle(segs, theta, fixed_directions=options.local,
-                                         fill_missing=bool(options.resplit_walls))
+                                         fill_missing=bool(options.resplit_walls),
+                                         support=options.wall_support)
                 rep.polygon, rep.frames = ensure_ccw(fit.polygon), fit.frames
                 rep.segments = segs
                 rep.warnings.extend(fit.warnings)

@@ -148,6 +148,38 @@ def _robust_offset(values: NDArray[np.float64], weights: NDArray[np.float64]) ->
     return float(np.sum(weights[keep] * values[keep]) / np.sum(weights[keep]))
 
 
+def _consensus_group(
+    segs: list[WallSegment], offs: NDArray[np.float64], centre: float, side: int, ax: int,
+    theta: float,
+) -> list[int] | None:
+    """Indices of the segments on one side of the room that most photos agree on.
+
+    Every segment's offset is a candidate wall; a segment agrees with it when within
+    ``0.15 + 0.03 r`` metres (``r``: the segment's distance from its camera, since a boundary
+    pixel's footprint grows with distance). The candidate with the most distinct photos
+    agreeing wins, ties broken by the agreeing segments' points weighted by ``1 / (1 + r^2)``
+    (near segments are better measured). None when no segment lies on that side.
+    """
+    idx = [k for k in range(len(segs)) if (offs[k] - centre) * side > 0]
+    if not idx:
+        return None
+    r = np.array([
+        float(np.linalg.norm(np.median(segs[k].points, axis=0) - segs[k].camera)) for k in idx
+    ])
+    tol = 0.15 + 0.03 * r
+    w = np.array([len(segs[k].points) for k in idx]) / (1.0 + r**2)
+    o = offs[idx]
+    frames = [segs[k].frame for k in idx]
+    best, best_key = None, (-1, -1.0)
+    for c in o:
+        inl = np.abs(o - c) <= tol
+        key = (len({f for f, i in zip(frames, inl, strict=True) if i}), float(w[inl].sum()))
+        if key > best_key:
+            best, best_key = inl, key
+    assert best is not None
+    return [k for k, i in zip(idx, best, strict=True) if i]
+
+
 def fit_room_rectangle(
     segments: list[WallSegment],
     theta: float,
@@ -156,6 +188,7 @@ def fit_room_rectangle(
     axis_tolerance_deg: float = 20.0,
     merge_distance: float = 0.3,
     fill_missing: bool = False,
+    support: str = "points",
 ) -> RoomFit:
     """Fit a rectangular room to all of its photos' wall segments together.
 
@@ -163,7 +196,8 @@ def fit_room_rectangle(
     more than ``axis_tolerance_deg`` off both axes are dropped with a warning); its offset is
     the median of its points' coordinate across the axis; offsets on each axis are grouped
     (single linkage, ``merge_distance`` metres); on each axis the best-supported group on
-    either side of the cameras is a wall, whose offset is the mean of its segments' offsets
+    either side of the cameras is a wall (or, with ``support="consensus"``, the offset most
+    photos agree on), whose offset is the mean of its segments' offsets
     after rejecting outliers (3 MAD, each photo counting once). The room is the rectangle of
     the four walls; with ``fixed_directions=False`` each wall is instead a free robust line
     through all its points and the polygon has the four lines' intersections as corners.
@@ -174,6 +208,10 @@ def fit_room_rectangle(
         fixed_directions: walls along the Manhattan axes (local regularisation).
         axis_tolerance_deg: degrees.
         merge_distance: metres.
+        support: ``"points"``: on each side the group (single linkage) with the most points is
+            the wall; ``"consensus"``: the offset that most photos agree on (see
+            :func:`_consensus_group`), robust to a photo whose learned boundary puts a wall
+            far off.
         fill_missing: a side without a wall gets one at the 5th / 95th percentile of all the
             room's boundary points across that axis (for learned layouts, whose boundaries
             are often split into the wrong walls), with a warning; only with
@@ -216,21 +254,26 @@ def fit_room_rectangle(
             else:
                 groups.append([int(k)])
         for side in (-1, 1):
-            cands = []
-            for g in groups:
-                mean_off = float(np.mean(offs[g]))
-                if (mean_off - centre[1 - ax]) * side <= 0:
+            if support == "consensus":
+                g = _consensus_group(segs, offs, centre[1 - ax], side, ax, theta)
+                if g is None:
                     continue
-                support = sum(len(segs[k].points) for k in g)
-                cands.append((support, mean_off, g))
-            if not cands:
-                continue
-            if len(cands) > 1:
-                warnings.append(
-                    f"{names[(ax, side)]} side: {len(cands)} candidate walls; the room is not "
-                    "a rectangle or a photo is off; used the best supported"
-                )
-            _, _, g = max(cands, key=lambda c: c[0])
+            else:
+                cands = []
+                for g in groups:
+                    mean_off = float(np.mean(offs[g]))
+                    if (mean_off - centre[1 - ax]) * side <= 0:
+                        continue
+                    sup = float(sum(len(segs[k].points) for k in g))
+                    cands.append((sup, mean_off, g))
+                if not cands:
+                    continue
+                if len(cands) > 1:
+                    warnings.append(
+                        f"{names[(ax, side)]} side: {len(cands)} candidate walls; the room is "
+                        "not a rectangle or a photo is off; used the best supported"
+                    )
+                _, _, g = max(cands, key=lambda c: c[0])
             # each photo counts once: average per-frame offsets
             per_frame: dict[str, list[float]] = {}
             for k in g:
