@@ -9,6 +9,7 @@ stage: plans            # plans: run one setting and write results/runs/plans/<t
 dataset: offices       # the paper's dataset = synthetic preset: classrooms | offices | labs
 method: floorplane      # floorplane (ours) | paper
 inputs: oracle          # oracle (the capture's files) | model (bundled networks)
+doors: null             # door boxes: oracle | model | none; null: as `inputs`
 device: null            # device profile ("Pixel 2 XL", "Samsung Galaxy A50"); null: seeded draw
 pose_noise: true
 clutter: null           # none | light | heavy; null: the preset's default

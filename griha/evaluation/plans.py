@@ -43,6 +43,8 @@ class PlanSetting:
         floors: number of benchmark floors.
         seed: first seed (floor ``i`` uses ``seed + i``).
         width, height: image size of the synthetic photos.
+        doors: door boxes from ``oracle``, ``model`` or ``none``; None: as ``inputs`` (set it to
+            measure the detector's door placement with true layouts).
     """
 
     preset: str = "offices"
@@ -56,6 +58,7 @@ class PlanSetting:
     width: int = 640
     height: int = 480
     options: dict[str, Any] = field(default_factory=dict)
+    doors: str | None = None
 
 
 def setting_tag(s: PlanSetting) -> str:
@@ -64,6 +67,8 @@ def setting_tag(s: PlanSetting) -> str:
     parts = [s.preset, s.method, s.inputs, dev, "noise" if s.pose_noise else "exact",
              s.clutter or "defaultclutter", f"{s.width}x{s.height}", f"n{s.floors}",
              f"s{s.seed}"]
+    if s.doors is not None and s.doors != s.inputs:
+        parts.append(f"doors-{s.doors}")
     parts += [f"{k}-{v}" for k, v in sorted(s.options.items())]
     return "__".join(parts)
 
@@ -123,7 +128,8 @@ def run_plan_setting(setting: PlanSetting, cache_dir: str | Path, progress: bool
         gt = capture.ground_truth
         t0 = time.perf_counter()
         result = make_plan(capture, method=setting.method, depth=setting.inputs,
-                           layout=setting.inputs, doors=setting.inputs, options=options)
+                           layout=setting.inputs, doors=setting.doors or setting.inputs,
+                           options=options)
         seconds = time.perf_counter() - t0
         score = score_plan(result.plan, gt)
         door_errors = _door_errors(result.plan, gt)

@@ -49,8 +49,11 @@ def plan_rows(runs: list[dict[str, Any]], *, device_rows: bool = False) -> list[
         s = r["setting"]
         if bool(s.get("device")) != device_rows:
             continue
+        inputs = s["inputs"]
+        if s.get("doors") and s["doors"] != inputs:
+            inputs = f"{inputs}, doors {s['doors']}"
         rows.append({
-            "preset": s["preset"], "method": s["method"], "inputs": s["inputs"],
+            "preset": s["preset"], "method": s["method"], "inputs": inputs,
             "device": s.get("device") or "", "pose_noise": s["pose_noise"],
             "clutter": s.get("clutter") or "default", "floors": s["floors"],
             "rooms": r["rooms"], "area_mape": r["area_mape"], "aspect_mape": r["aspect_mape"],
@@ -221,7 +224,9 @@ def render_all(results_dir: str | Path, commit: str) -> str:
 
     parts.append("\n### Table 3 — floor plans (synthetic benchmark floors)\n")
     parts.append("Command: `python eval/tables.py -m dataset=classrooms,offices,labs "
-                 "method=paper,floorplane inputs=oracle,model` then "
+                 "method=paper,floorplane inputs=oracle,model`, the rows `oracle, doors model` "
+                 "(true layouts, the detector's doors) by `python eval/tables.py -m "
+                 "dataset=classrooms,offices,labs inputs=oracle doors=model`, then "
                  "`python eval/tables.py stage=render`. Area and aspect-ratio mean absolute % "
                  "error per the contract; mean over floors.\n")
     parts.append(table3(runs) if runs else "_not run yet_")

@@ -37,6 +37,19 @@ def test_tiny_plan_setting(tmp_path):
     json.dumps(out)  # JSON-ready
 
 
+def test_door_source_override_is_its_own_setting(tmp_path):
+    base = PlanSetting(preset="offices", floors=1, width=160, height=120, pose_noise=False,
+                       clutter="none")
+    no_doors = PlanSetting(**{**base.__dict__, "doors": "none"})
+    assert setting_tag(no_doors) == setting_tag(base) + "__doors-none"
+    assert setting_tag(PlanSetting(**{**base.__dict__, "doors": "oracle"})) == setting_tag(base)
+    out = run_plan_setting(no_doors, tmp_path / "cache", progress=False)
+    assert out["doors_within_30cm"] == 0.0  # true doors exist, none was placed
+    from griha.evaluation.tables import plan_rows
+
+    assert plan_rows([out])[0]["inputs"] == "oracle, doors none"
+
+
 def test_unknown_stage_is_an_error():
     import importlib.util
 
