@@ -156,10 +156,13 @@ class PlanOptions:
             too few edges). None: ``"lines"`` for the floor-plane method with model layouts,
             ``"boundary"`` otherwise.
         wall_support: floor-plane: how the wall on each side of a room is chosen among its
-            photos' segments: ``"consensus"`` (default), the offset that most photos agree on
-            (within 15 cm + 3 % of the distance; see
-            :func:`griha.geometry.walls.fit_room_rectangle`); ``"points"``, the group of
-            nearby offsets (single linkage) with the most boundary points.
+            photos' segments: ``"consensus"``, the offset that most photos agree on (within
+            15 cm + 3 % of the distance; see :func:`griha.geometry.walls.fit_room_rectangle`),
+            robust to a learned boundary that puts one photo's wall far off; ``"points"``, the
+            group of nearby offsets (single linkage) with the most boundary points. None:
+            ``"consensus"`` for model layouts, ``"points"`` for oracle layouts (on the
+            benchmark's labs floors with true layouts: 2.06 % area MAPE with points, 2.31 %
+            with consensus).
     """
 
     local: bool = True
@@ -183,7 +186,7 @@ class PlanOptions:
     register_doors: bool = True
     resplit_walls: bool | None = None
     manhattan: Literal["boundary", "lines"] | None = None
-    wall_support: Literal["points", "consensus"] = "consensus"
+    wall_support: Literal["points", "consensus"] | None = None
 
     def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
         """The options with method (and layout source) defaults filled in."""
@@ -196,6 +199,8 @@ class PlanOptions:
             else self.shared_walls,
             manhattan=("lines" if method == "floorplane" and layout == "model" else "boundary")
             if self.manhattan is None else self.manhattan,
+            wall_support=("consensus" if layout == "model" else "points")
+            if self.wall_support is None else self.wall_support,
         )
 
 
