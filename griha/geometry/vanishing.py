@@ -11,7 +11,8 @@ the Manhattan angle (directions modulo 90 degrees, see
 
 Segments whose plane nearly contains the vertical (``|n . up|`` small) are left out: they are
 vertical edges (door frames, wall-wall corners), or horizontal lines that point at the camera,
-and give no horizontal direction. This uses the photo alone, no layout, so it does not inherit
+and give no horizontal direction. So are segments whose plane is nearly level (``|n x up|``
+small, an edge at eye height, near the horizon): every horizontal direction fits them. This uses the photo alone, no layout, so it does not inherit
 a layout network's errors.
 """
 
@@ -41,7 +42,8 @@ def horizontal_directions(
         rotation: (4,) camera-to-world quaternion ``[qx, qy, qz, qw]`` (gravity aligned:
             world +Y up).
         min_tilt_deg: degrees; segments whose interpretation plane is within this angle of
-            containing the vertical are dropped (vertical edges, lines towards the camera).
+            containing the vertical (vertical edges, lines towards the camera) or of being
+            level (edges at eye height) are dropped.
 
     Returns:
         ``(angles, weights)``: (M,) plan direction angles in radians, in ``[0, pi)``
@@ -67,7 +69,10 @@ def horizontal_directions(
     norm = np.linalg.norm(n, axis=1)
     ok = norm > 1e-12
     n[ok] /= norm[ok, None]
-    keep = ok & (np.abs(n[:, 1]) >= np.sin(np.radians(min_tilt_deg)))
+    sin_min = np.sin(np.radians(min_tilt_deg))
+    # |n . up| small: the plane holds the vertical (no horizontal direction in it is special);
+    # |n x up| small: the plane is level (an edge at eye height), any direction fits
+    keep = ok & (np.abs(n[:, 1]) >= sin_min) & (np.hypot(n[:, 0], n[:, 2]) >= sin_min)
     n = n[keep]
     # d = n x up with up = (0, 1, 0): (-n_z, 0, n_x); plan (x, -z)
     d_plan = np.stack([-n[:, 2], -n[:, 0]], axis=1)

@@ -33,6 +33,7 @@ def test_edges_of_a_rotated_room_give_its_axes(phi_deg):
         _segment(c + [0, 1.2, 0] - 0.5 * e1, c + [0, 1.2, 0] + 0.5 * e1, t, q),  # ceiling edge
         _segment(c - [0, 1.3, 0] - 0.6 * e2, c - [0, 1.3, 0] + 0.6 * e2, t, q),  # floor edge
         _segment(c + [0.4, -1.0, 0], c + [0.4, 1.0, 0], t, q),  # vertical edge: dropped
+        _segment(c - 0.5 * e1, c + 0.5 * e1, t, q),  # at eye height: ambiguous, dropped
     ]
     angles, weights = horizontal_directions(np.stack(segs), K, q)
     assert angles.shape == (2,) and weights.shape == (2,)
