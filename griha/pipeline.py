@@ -606,8 +606,12 @@ def observe_frames(
     return obs
 
 
-def _boundary_plan_points(o: FrameObservation, inputs: Inputs):
+def _boundary_plan_points(o: FrameObservation, inputs: Inputs, max_points: int = 320):
     """A photo's floor upper boundary in the plan: ``(points (N, 2), sigma (N,), camera)``.
+
+    At most ``max_points`` points (every k-th image column): the run splitting's dynamic
+    programme grows with the square of the number of points, and a column every 1/320 of the
+    image is plenty for walls.
 
     ``sigma`` (metres) is the noise of a point across its wall: it grows with the square of
     its distance from the camera (a pixel's footprint on the floor).
@@ -616,6 +620,8 @@ def _boundary_plan_points(o: FrameObservation, inputs: Inputs):
     K, t, q = f.intrinsics.K, f.pose.t, f.pose.q
     cam = np.array([t[0], -t[2]])
     uv = floor_upper_boundary(inputs.layouts[f.id])
+    step = -(-len(uv) // max_points)  # ceil: photos wider than max_points columns are thinned
+    uv = uv[::step]
     xy, ok = intersect_floor(uv, K, t, q, inputs.room_floor_y[f.room])
     xy = xy[ok]
     r = np.linalg.norm(xy - cam, axis=1)
@@ -691,14 +697,15 @@ def _manhattan_angle(obs: dict[str, FrameObservation]) -> float:
 
 
 def line_manhattan_angle(
-    capture: Capture, *, min_segments: int = 20
+    capture: Capture, *, min_segments: int = 20, max_width: int = 320
 ) -> tuple[float | None, int]:
     """The building's Manhattan angle from the straight edges in all photos.
 
     Each photo's line segments (:func:`griha.models.layout_lines.detect_segments`) are read as
     horizontal world lines through its pose (:func:`griha.geometry.vanishing.
     horizontal_directions`); their plan angles, weighted by length, give the angle
-    (:func:`griha.geometry.manhattan.dominant_direction`).
+    (:func:`griha.geometry.manhattan.dominant_direction`). Photos wider than ``max_width``
+    pixels are downscaled for the detector first (segments scaled back to the photo).
 
     Returns:
         ``(theta, n)``: radians (None when fewer than ``min_segments`` segments were usable)
@@ -707,10 +714,15 @@ def line_manhattan_angle(
     from griha.geometry.vanishing import horizontal_directions
     from griha.models.layout_lines import detect_segments
 
+    import cv2
+
     angles, weights = [], []
     for f in capture.frames:
-        a, w = horizontal_directions(detect_segments(capture.load_image(f)), f.intrinsics.K,
-                                     f.pose.q)  # fmt: skip
+        image = capture.load_image(f)
+        scale = min(1.0, max_width / image.shape[1])
+        if scale < 1.0:  # edges' directions need no more pixels; LSD's time grows with them
+            image = cv2.resize(image, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
+        a, w = horizontal_directions(detect_segments(image) / scale, f.intrinsics.K, f.pose.q)
         angles.append(a)
         weights.append(w)
     a, w = np.concatenate(angles), np.concatenate(weights)
