@@ -229,18 +229,25 @@ def fit_room_rectangle(
     cams = np.stack([s.camera for s in segments])
     centre = to_manhattan(cams.mean(0), theta)
     used: list[WallSegment] = []
+    askew: dict[str, list[tuple[int, float]]] = {}  # frame -> (label, degrees), one warning each
     for s in segments:
         dev = float(axis_deviation(s.line.angle, theta))
         if abs(dev) > np.radians(axis_tolerance_deg):
-            warnings.append(
-                f"{s.frame}: wall label {s.label} runs {np.degrees(dev):+.0f} deg off the "
-                "building's axes; ignored"
-            )
+            askew.setdefault(s.frame, []).append((s.label, float(np.degrees(dev))))
             continue
         ang_m = s.line.angle - theta
         along_x = abs(np.cos(ang_m)) >= abs(np.sin(ang_m))
         s.axis = 0 if along_x else 1
         used.append(s)
+    for frame, items in askew.items():
+        if len(items) == 1:
+            label, deg = items[0]
+            warnings.append(f"{frame}: wall label {label} runs {deg:+.0f} deg off the "
+                            "building's axes; ignored")
+        else:
+            degs = [d for _, d in items]
+            warnings.append(f"{frame}: {len(items)} wall segments run {min(degs):+.0f} to "
+                            f"{max(degs):+.0f} deg off the building's axes; ignored")
     walls: dict[tuple[int, int], Wall] = {}
     names = {(0, -1): "bottom", (1, 1): "right", (0, 1): "top", (1, -1): "left"}
     for ax in (0, 1):

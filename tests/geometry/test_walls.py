@@ -110,3 +110,28 @@ def test_fill_missing_places_a_missing_wall_at_the_points_percentile():
     right_only = [s for s in segs if s.points[:, 0].min() > 2.0]
     with pytest.raises(RoomFitError):
         fit_room_rectangle(right_only, 0.0, fill_missing=True)
+
+
+def test_askew_segments_are_ignored_with_one_warning_per_photo():
+    cam = np.array([2.0, 1.5])
+    askew = [segment_from_points("f9", 100 + k, _wall((1.0 + k, 1.0), (1.8 + k, 1.3)), cam)
+             for k in range(2)]  # atan(0.3 / 0.8) = 20.6 deg off the x axis
+    fit = fit_room_rectangle(_segments() + askew, 0.0, axis_tolerance_deg=15.0)
+    assert "f9" not in fit.frames
+    assert sorted(map(tuple, np.round(fit.polygon, 9))) == [(0, 0), (0, 3), (4, 0), (4, 3)]
+    msgs = [w for w in fit.warnings if w.startswith("f9")]
+    assert msgs == ["f9: 2 wall segments run +21 to +21 deg off the building's axes; ignored"]
+
+
+@pytest.mark.parametrize(("support", "right_x"), [("points", 5.5), ("consensus", 4.0)])
+def test_one_photo_far_off_against_four_that_agree(support, right_x):
+    """Four photos (f0, f1, g0, g1; 40 points each) see the right wall at x = 4; one photo's
+    boundary puts it at x = 5.5 with 200 points. Most points: the far one; most photos: x = 4."""
+    segs = _segments()
+    cam = np.array([2.0, 1.5])
+    for k in range(2):
+        segs.append(segment_from_points(f"g{k}", 3, _wall((4, 0), (4, 3)), cam))
+    segs.append(segment_from_points("far", 3, _wall((5.5, 0), (5.5, 3), n=200), cam))
+    fit = fit_room_rectangle(segs, 0.0, support=support)
+    xs = sorted({round(float(x), 6) for x in fit.polygon[:, 0]})
+    assert xs == [0.0, right_x]
