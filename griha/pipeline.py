@@ -711,10 +711,10 @@ def line_manhattan_angle(
         ``(theta, n)``: radians (None when fewer than ``min_segments`` segments were usable)
         and the number of segments used.
     """
+    import cv2
+
     from griha.geometry.vanishing import horizontal_directions
     from griha.models.layout_lines import detect_segments
-
-    import cv2
 
     angles, weights = [], []
     for f in capture.frames:

@@ -10,6 +10,7 @@ processed capture by capture (``--workers N`` in parallel) into ``OUT_DIR/<captu
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import sys
 from pathlib import Path
@@ -53,6 +54,12 @@ def configure(parser: argparse.ArgumentParser) -> None:
                    help="Algorithms 2-3 (default: on for paper, off for floorplane)")
     g.add_argument("--shared-walls", action=argparse.BooleanOptionalAction, default=None,
                    help="common thickness of shared walls (default: on for floorplane)")
+    g.add_argument("--manhattan", choices=["boundary", "lines"], default=None,
+                   help="building direction from the wall-floor boundaries or from the photos' "
+                        "straight edges (default: lines for floorplane with model layouts)")
+    g.add_argument("--wall-support", choices=["points", "consensus"], default=None,
+                   help="floorplane: a side's wall is the group with most points or the offset "
+                        "most photos agree on (default: consensus for model layouts)")
 
 
 # ----------------------------------------------------------------------------- outputs
@@ -120,6 +127,7 @@ def build_report(result, capture, ground_truth=None) -> dict[str, Any]:
         "floor_y": result.inputs.floor_y,
         "floor_y_source": result.inputs.floor_y_source,
         "manhattan_deg": float(np.degrees(result.theta)),
+        "options": dataclasses.asdict(result.options),  # resolved back-end options
         "rooms": [r.to_dict() for r in result.rooms],
         "doors": [{"room": d.room, "center": [float(v) for v in d.center], "width": d.width,
                    "frames": d.extra.get("frames", [])} for d in result.plan.doors],
@@ -248,7 +256,8 @@ def _options(args: argparse.Namespace):
     from griha.pipeline import PlanOptions
 
     return PlanOptions(local=args.local, global_=args.global_, boundary=args.boundary,
-                       shared_walls=args.shared_walls, floor=args.floor)
+                       shared_walls=args.shared_walls, floor=args.floor,
+                       manhattan=args.manhattan, wall_support=args.wall_support)
 
 
 def plan_one(capture_dir: Path, out_dir: Path, method: str, depth: str, layout: str,

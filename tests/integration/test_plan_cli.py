@@ -53,6 +53,16 @@ def test_plan_tiny_synthetic_capture(synth_capture, tmp_path, capsys):
     assert {"WALLS", "DOORS", "DIMENSIONS"} <= layers
 
 
+def test_back_end_switches_reach_the_pipeline(synth_capture, tmp_path):
+    out = tmp_path / "out"
+    assert main(["plan", str(synth_capture), "--out", str(out), *ORACLE, "--manhattan", "lines",
+                 "--wall-support", "consensus"]) == 0
+    report = json.loads((out / "report.json").read_text())
+    assert report["options"]["manhattan"] == "lines"
+    assert report["options"]["wall_support"] == "consensus"
+    assert report["score"]["area_mape"] < 2.0
+
+
 def test_refuses_non_empty_out_and_capture_folder(synth_capture, tmp_path, capsys):
     out = tmp_path / "out"
     out.mkdir()
