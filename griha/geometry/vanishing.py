@@ -12,8 +12,8 @@ the Manhattan angle (directions modulo 90 degrees, see
 Segments whose plane nearly contains the vertical (``|n . up|`` small) are left out: they are
 vertical edges (door frames, wall-wall corners), or horizontal lines that point at the camera,
 and give no horizontal direction. So are segments whose plane is nearly level (``|n x up|``
-small, an edge at eye height, near the horizon): every horizontal direction fits them. This uses the photo alone, no layout, so it does not inherit
-a layout network's errors.
+small, an edge at eye height, near the horizon): every horizontal direction fits them. This
+uses the photo alone, no layout, so it does not inherit a layout network's errors.
 """
 
 from __future__ import annotations
