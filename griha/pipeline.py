@@ -217,6 +217,8 @@ class Inputs:
         room_floor_y: per room, the floor's world Y used for that room's rays (metres).
         sources: which source gave layout, depth, doors.
         seconds: time spent on each source (file reading or networks).
+        images: the RGB photos read for the networks (empty with oracle inputs), kept so that
+            later steps need not decode them again.
     """
 
     layouts: dict[str, NDArray[np.uint8]]
@@ -227,6 +229,7 @@ class Inputs:
     sources: dict[str, str]
     seconds: dict[str, float] = field(default_factory=dict)
     room_floor_y: dict[str, float] = field(default_factory=dict)
+    images: dict[str, NDArray[np.uint8]] = field(default_factory=dict)
 
 
 @dataclass
@@ -488,7 +491,7 @@ def load_inputs(
         room_floor = {r: room_floor.get(r, floor_y) for r in capture.rooms}
     return Inputs(layouts, depths, boxes, floor_y, floor_src,
                   {"layout": layout, "depth": depth if depths else "unused", "doors": doors},
-                  seconds, room_floor)
+                  seconds, room_floor, images)
 
 
 def _camera_heights(capture: Capture, layouts, depths) -> dict[str, float | None]:
@@ -697,7 +700,8 @@ def _manhattan_angle(obs: dict[str, FrameObservation]) -> float:
 
 
 def line_manhattan_angle(
-    capture: Capture, *, min_segments: int = 20, max_width: int = 320
+    capture: Capture, *, min_segments: int = 20, max_width: int = 320,
+    images: dict[str, NDArray[np.uint8]] | None = None,
 ) -> tuple[float | None, int]:
     """The building's Manhattan angle from the straight edges in all photos.
 
@@ -706,6 +710,7 @@ def line_manhattan_angle(
     horizontal_directions`); their plan angles, weighted by length, give the angle
     (:func:`griha.geometry.manhattan.dominant_direction`). Photos wider than ``max_width``
     pixels are downscaled for the detector first (segments scaled back to the photo).
+    ``images``: photos already read, by frame id (:attr:`Inputs.images`); the rest are read.
 
     Returns:
         ``(theta, n)``: radians (None when fewer than ``min_segments`` segments were usable)
@@ -718,7 +723,7 @@ def line_manhattan_angle(
 
     angles, weights = [], []
     for f in capture.frames:
-        image = capture.load_image(f)
+        image = images[f.id] if images and f.id in images else capture.load_image(f)
         scale = min(1.0, max_width / image.shape[1])
         if scale < 1.0:  # edges' directions need no more pixels; LSD's time grows with them
             image = cv2.resize(image, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA)
@@ -961,7 +966,7 @@ def make_plan(
 
     theta0, pre_warnings = None, []
     if opts.manhattan == "lines":
-        theta0, n_lines = line_manhattan_angle(capture)
+        theta0, n_lines = line_manhattan_angle(capture, images=inputs.images)
         if theta0 is None:
             pre_warnings.append(f"only {n_lines} straight edges in the photos: the Manhattan "
                                 "angle comes from the wall-floor boundaries")

@@ -93,3 +93,16 @@ def square_plan_dict(rooms=None, doors=None) -> dict:
     return {"format": "griha-plan", "version": 1, "units": "m", "rooms": rooms, "doors": doors}
 
 
+
+
+def write_start_weights(net_cfg, path: Path) -> Path:
+    """Save freshly initialised weights of the network ``net_cfg`` describes (a Hydra node).
+
+    For smoke tests of continued-training experiments: their ``init_weights`` names a bundled
+    file that fits only the full-size network, not the tiny one the tests train.
+    """
+    import torch
+    from hydra.utils import instantiate
+
+    torch.save({"state_dict": instantiate(net_cfg).state_dict()}, path)
+    return path

@@ -34,6 +34,7 @@ from griha.data.doors import (
     to_coco,
 )
 from griha.metrics.detection import coco_evaluate, detections_to_coco
+from griha.training import load_net_weights
 
 __all__ = ["DoorDataModule", "DoorDetectionModule", "LOG_KEYS", "draw_detections"]
 
@@ -197,8 +198,6 @@ class DoorDetectionModule(L.LightningModule):
         self.save_hyperparameters(ignore=["net", "loss", "optimizer"])
         self.net, self.loss, self.optimizer_factory = net, loss, optimizer
         if init_weights:  # continued training / fine-tuning (before the EMA copy is made)
-            from griha.training import load_net_weights
-
             load_net_weights(self.net, init_weights)
         self.ema_net = copy.deepcopy(net).eval() if ema_decay > 0 else None
         if self.ema_net is not None:

@@ -8,8 +8,9 @@ from pathlib import Path
 import cv2
 import numpy as np
 import pytest
-import torch
 from hydra import compose, initialize_config_dir
+
+from _helpers import write_start_weights
 
 REPO = Path(__file__).resolve().parents[2]
 EXPS = sorted(p.stem for p in (REPO / "configs" / "exp").glob("door_*.yaml"))
@@ -60,12 +61,9 @@ def _cfg(tmp_path: Path, exp: str | None, extra=(), capture_root: Path | None = 
     with initialize_config_dir(config_dir=str(REPO / "configs"), version_base="1.3"):
         cfg = compose("train_door", overrides=[*overrides, *extra])
     if cfg.model.get("init_weights"):
-        # continued training: start from the tiny network's own weights (the bundled file
-        # fits only the full-size one), which also exercises the loading path
-        from hydra.utils import instantiate
-
-        start = tmp_path / "start.pt"
-        torch.save({"state_dict": instantiate(cfg.model.net).state_dict()}, start)
+        # continued training: start from the tiny network's own weights (also exercises the
+        # loading path)
+        start = write_start_weights(cfg.model.net, tmp_path / "start.pt")
         with initialize_config_dir(config_dir=str(REPO / "configs"), version_base="1.3"):
             cfg = compose("train_door", overrides=[*overrides, *extra,
                                                    f"model.init_weights={start}"])

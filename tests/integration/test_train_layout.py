@@ -8,7 +8,7 @@ from hydra import compose, initialize_config_dir
 
 from griha.data.layout_box import write_box_capture
 
-from _helpers import REPO_ROOT
+from _helpers import REPO_ROOT, write_start_weights
 
 CONFIGS = REPO_ROOT / "configs"
 EXPERIMENTS = sorted(p.stem for p in (CONFIGS / "exp").glob("layout_*.yaml"))
@@ -46,12 +46,9 @@ def test_fast_dev_run(tmp_path, synth_root, exp):
     overrides = ([f"+exp={exp}"] if exp else []) + TINY + ["trainer.fast_dev_run=true"]
     cfg = _cfg(tmp_path, synth_root, overrides)
     if cfg.model.get("init_weights"):
-        # continued training: start from weights of the tiny network (the bundled file
-        # fits only the full-size one), which also exercises the loading path
-        from hydra.utils import instantiate
-
-        start = tmp_path / "start.pt"
-        torch.save({"state_dict": instantiate(cfg.model.net).state_dict()}, start)
+        # continued training: start from the tiny network's own weights (also exercises the
+        # loading path)
+        start = write_start_weights(cfg.model.net, tmp_path / "start.pt")
         cfg = _cfg(tmp_path, synth_root, [*overrides, f"model.init_weights={start}"])
     metrics = _train_module().run(cfg)
     assert "test/pixel_error" in metrics and 0.0 <= metrics["test/pixel_error"] <= 1.0
