@@ -35,6 +35,13 @@ from griha.geometry.doors import (
     place_door_ratio,
     place_door_rays,
 )
+from griha.geometry.ceiling import (
+    ceiling_lower_boundary,
+    intersect_unit_ceiling,
+    pair_by_azimuth,
+    rescue_hidden_floor,
+    room_ceiling_height,
+)
 from griha.geometry.floorcal import FloorCalibration, calibrate_floors, scale_segments
 from griha.geometry.lines import Line
 from griha.geometry.manhattan import dominant_direction
@@ -163,6 +170,14 @@ class PlanOptions:
             ``"consensus"`` for model layouts, ``"points"`` for oracle layouts (on the
             benchmark's labs floors with true layouts: 2.06 % area MAPE with points, 2.31 %
             with consensus).
+        ceiling_rescue: floor-plane with ``resplit_walls``: where a photo's wall-ceiling
+            boundary puts the wall more than ``ceiling_tolerance`` farther than its wall-floor
+            boundary does (furniture hides the wall's foot), the floor point is moved out to
+            the wall, with the room's ceiling height measured from its photos' floor/ceiling
+            pairs (see :mod:`griha.geometry.ceiling`). None: on for model layouts (true
+            layouts have no hidden boundary).
+        ceiling_tolerance: relative distance by which the ceiling must put a wall farther
+            than the floor before a floor point is moved.
     """
 
     local: bool = True
@@ -187,6 +202,8 @@ class PlanOptions:
     resplit_walls: bool | None = None
     manhattan: Literal["boundary", "lines"] | None = None
     wall_support: Literal["points", "consensus"] | None = None
+    ceiling_rescue: bool | None = None
+    ceiling_tolerance: float = 0.05
 
     def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
         """The options with method (and layout source) defaults filled in."""
@@ -201,6 +218,8 @@ class PlanOptions:
             if self.manhattan is None else self.manhattan,
             wall_support=("consensus" if layout == "model" else "points")
             if self.wall_support is None else self.wall_support,
+            ceiling_rescue=(layout == "model") if self.ceiling_rescue is None
+            else self.ceiling_rescue,
         )
 
 
@@ -257,6 +276,8 @@ class FrameObservation:
     yaw_correction: float = 0.0
     height: float | None = None
     floor_offset: float = 0.0
+    hidden_floor: float = float("nan")
+    ceiling_height: float | None = None
     warnings: list[str] = field(default_factory=list)
 
     @property
@@ -276,6 +297,8 @@ class RoomReport:
     error: str | None = None
     segments: list[WallSegment] = field(default_factory=list)
     floor: FloorCalibration | None = None
+    ceiling_height: float | None = None
+    hidden_floor: float | None = None
 
     @property
     def solved(self) -> bool:
@@ -299,6 +322,9 @@ class RoomReport:
             )
         else:
             out["error"] = self.error
+        if self.hidden_floor is not None:
+            out["ceiling_height"] = self.ceiling_height
+            out["hidden_floor_share"] = self.hidden_floor
         if self.floor is not None:
             def num(x: float) -> float | None:
                 return float(x) if np.isfinite(x) else None
@@ -602,6 +628,15 @@ def observe_frames(
         obs[f.id] = o
     if method == "floorplane" and options.resplit_walls and any(o.segments for o in obs.values()):
         polys = {fid: _boundary_plan_points(o, inputs) for fid, o in obs.items()}
+        if options.ceiling_rescue:
+            ceilings = _rescue_hidden_floor(obs, polys, inputs, options.ceiling_tolerance)
+            for room, height in ceilings.items():
+                if height is None:
+                    first = next(o for o in obs.values() if o.frame.room == room)
+                    first.warnings.append(
+                        f"{room}: too few photo columns show both the wall-floor and the "
+                        "wall-ceiling boundary to measure the ceiling height; floor boundary "
+                        "hidden by furniture is not corrected")
         if theta is None:
             theta = _tangent_angle(list(polys.values()))
         for fid, o in obs.items():
@@ -629,6 +664,43 @@ def _boundary_plan_points(o: FrameObservation, inputs: Inputs, max_points: int =
     xy = xy[ok]
     r = np.linalg.norm(xy - cam, axis=1)
     return xy, 0.01 + 0.004 * r**2, cam
+
+
+def _rescue_hidden_floor(
+    obs: dict[str, FrameObservation], polys: dict, inputs: Inputs, tolerance: float,
+) -> dict[str, float | None]:
+    """Move floor points hidden by furniture out to the wall the ceiling shows (in place).
+
+    ``polys`` are :func:`_boundary_plan_points` outputs, replaced by the corrected points.
+    Returns each room's ceiling height above its floor (metres; None when too few pairs),
+    see :mod:`griha.geometry.ceiling`.
+    """
+    unit: dict[str, NDArray[np.float64]] = {}
+    per_room: dict[str, list[NDArray[np.float64]]] = {}
+    for fid, (xy, _, cam) in polys.items():
+        o = obs[fid]
+        f = o.frame
+        per_room.setdefault(f.room, [])
+        if o.height is None or len(xy) == 0:
+            continue
+        uv = ceiling_lower_boundary(inputs.layouts[fid])
+        cxy, ok = intersect_unit_ceiling(uv, f.intrinsics.K, f.pose.t, f.pose.q)
+        unit[fid] = pair_by_azimuth(cam, xy, cxy[ok])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            per_room[f.room].append(o.height + np.linalg.norm(xy - cam, axis=1) / unit[fid])
+    heights = {room: room_ceiling_height(np.concatenate(v)) if v else None
+               for room, v in per_room.items()}
+    for fid, dc in unit.items():
+        o = obs[fid]
+        height = o.ceiling_height = heights[o.frame.room]
+        if height is None:
+            continue
+        xy, _, cam = polys[fid]
+        xy, moved = rescue_hidden_floor(cam, xy, dc, o.height, height, tolerance=tolerance)
+        r = np.linalg.norm(xy - cam, axis=1)
+        polys[fid] = (xy, 0.01 + 0.004 * r**2, cam)
+        o.hidden_floor = float(moved.mean()) if len(moved) else 0.0
+    return heights
 
 
 def _resplit_segments(o: FrameObservation, poly, theta: float, options: PlanOptions) -> None:
@@ -814,6 +886,10 @@ def solve_rooms(
     for room in capture.rooms:
         room_obs = [obs[f.id] for f in capture.frames_of(room) if f.id in obs]
         rep = RoomReport(room, None, [], [w for o in room_obs for w in o.warnings])
+        tried = [o for o in room_obs if np.isfinite(o.hidden_floor)]
+        if tried:  # the ceiling rescue ran: its height and the share of points it moved
+            rep.ceiling_height = tried[0].ceiling_height
+            rep.hidden_floor = float(np.mean([o.hidden_floor for o in tried]))
         try:
             if method == "floorplane":
                 segs = room_segs[room]

@@ -164,6 +164,13 @@ def format_report(rep: dict[str, Any]) -> str:
                          f"{', '.join(r['frames'])} | {ae} | {re_} |")
         else:
             lines.append(f"| {r['id']} | not solved | {r['error']} | | | {ae} | {re_} |")
+    rescued = [r for r in rep["rooms"] if r.get("ceiling_height") is not None]
+    if rescued:
+        lines += ["", "Wall-floor boundary hidden by furniture, moved out to the wall the "
+                      "wall-ceiling boundary shows: " + ", ".join(
+                          f"{r['id']} {100 * r['hidden_floor_share']:.0f} % of its points "
+                          f"(ceiling {r['ceiling_height']:.2f} m above the floor)"
+                          for r in rescued)]
     if "score" in rep:
         lines += ["", f"**area MAPE {rep['score']['area_mape']:.2f} %, aspect MAPE "
                       f"{rep['score']['aspect_mape']:.2f} %** (ground_truth.json)"]

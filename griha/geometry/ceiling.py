@@ -1,0 +1,219 @@
+"""Floor-plane method: the wall-ceiling boundary rescues wall-floor boundary hidden by furniture.
+
+Benches, cupboards and desks along a wall hide its wall-floor boundary. A layout network then
+puts the boundary at the furniture's foot, closer to the camera than the wall, and the room
+comes out too small (on the synthetic labs floors, 10 % too small in area on average). The
+wall-ceiling boundary is rarely hidden, and a learned one is several times more precise (on the
+benchmark's labs photos, 0.8 px mean error against 5.8 px for the wall-floor boundary).
+
+A ray through the wall-ceiling boundary meets the plane 1 m above the camera at plan distance
+``d_c``; the wall is then at distance ``(T - h) d_c``, with ``h`` the camera's height above the
+floor and ``T`` the room's ceiling height above the floor. A ray through the wall-floor boundary
+at the same azimuth (a vertical wall line projects to one plan point, whatever its height) gives
+``d_f`` from the floor alone, so each such pair measures ``T = h + d_f / d_c``. Hidden stretches
+give too small a ``d_f``, and so too small a ``T``; the room's ``T`` is the mode of its pairs
+(:func:`room_ceiling_height`), which the unhidden stretches share. Where the ceiling puts the
+wall more than ``tolerance`` farther than the floor does, the floor point is moved out along
+its ray to the ceiling's distance (:func:`rescue_hidden_floor`).
+
+Vertical drift of the poses shifts each camera's ``h``; ``T`` measured from the same drifted
+heights absorbs it, so a rescued point is scaled by drift like a floor point is (to first order,
+when the room's photos drift alike), and the floor calibration (:mod:`griha.geometry.floorcal`)
+treats both alike.
+
+Frames follow :mod:`griha.geometry.camera`: pixels ``(u, v)``; world metres, Y up; plan
+``(x, y) = (X_world, -Z_world)``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from griha.geometry.boundary import CEILING, FIRST_WALL, check_layout
+from griha.geometry.camera import pixel_rays_world, world_to_plan
+from griha.geometry.projection import MIN_RAY_DOWN
+
+__all__ = [
+    "ceiling_lower_boundary",
+    "intersect_unit_ceiling",
+    "pair_by_azimuth",
+    "room_ceiling_height",
+    "rescue_hidden_floor",
+]
+
+
+def ceiling_lower_boundary(
+    labels: NDArray[np.integer], *, border: int = 2
+) -> NDArray[np.float64]:
+    """The ceiling region's lower boundary against walls: one point per image column.
+
+    In each column, the bottom-most ceiling pixel whose lower neighbour carries a wall label;
+    the point is the pixel edge between them (``v + 0.5``). Columns within ``border`` pixels of
+    the left or right image border are dropped.
+
+    Args:
+        labels: (H, W) contract label map.
+        border: pixels dropped at the left and right image borders.
+
+    Returns:
+        (N, 2) float64 ``(u, v)`` pixel coordinates, sorted by ``u``.
+
+    >>> lab = np.array([[2, 2, 2, 2], [3, 2, 4, 2], [3, 3, 4, 1]], np.uint8)
+    >>> ceiling_lower_boundary(lab, border=0).tolist()
+    [[0.0, 0.5], [1.0, 1.5], [2.0, 0.5]]
+    """
+    lab = check_layout(labels)
+    hit = (lab[:-1, :] == CEILING) & (lab[1:, :] >= FIRST_WALL)
+    has = hit.any(axis=0)
+    v = lab.shape[0] - 2 - np.argmax(hit[::-1], axis=0)  # bottom-most boundary ceiling pixel
+    u = np.arange(lab.shape[1])
+    keep = has & (u >= border) & (u < lab.shape[1] - border)
+    return np.stack([u[keep], v[keep] + 0.5], axis=-1).astype(np.float64)
+
+
+def intersect_unit_ceiling(
+    uv: ArrayLike, K: ArrayLike, translation: ArrayLike, rotation: ArrayLike,
+) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """Plan points where the rays through pixels meet the plane 1 m above the camera.
+
+    Args:
+        uv: (N, 2) pixels ``(u, v)``.
+        K: (3, 3) intrinsics.
+        translation: (3,) camera centre (world, metres).
+        rotation: (4,) camera-to-world quaternion ``[qx, qy, qz, qw]``.
+
+    Returns:
+        ``(xy, valid)``: (N, 2) plan points in metres (NaN where invalid) and the (N,) mask of
+        rays that point up by more than :data:`~griha.geometry.projection.MIN_RAY_DOWN`.
+
+    >>> K = np.array([[100.0, 0, 50], [0, 100, 50], [0, 0, 1]])
+    >>> xy, ok = intersect_unit_ceiling([[50.0, 40.0]], K, [0, 1.5, 0], [0, 0, 0, 1])
+    >>> np.round(xy, 6).tolist(), ok.tolist()   # 10 px above the horizon at f = 100: 10 m
+    ([[0.0, 10.0]], [True])
+    """
+    uv = np.asarray(uv, dtype=np.float64).reshape(-1, 2)
+    t = np.asarray(translation, dtype=np.float64)
+    d = pixel_rays_world(uv, K, rotation)
+    up = d[:, 1] / np.linalg.norm(d, axis=-1)
+    valid = up > MIN_RAY_DOWN
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.where(valid, 1.0 / d[:, 1], 0.0)
+    xy = world_to_plan(t + s[:, None] * d)
+    xy[~valid] = np.nan
+    return xy, valid
+
+
+def pair_by_azimuth(
+    camera: ArrayLike, floor_xy: ArrayLike, ceiling_xy: ArrayLike, *, max_gap_deg: float = 1.0,
+) -> NDArray[np.float64]:
+    """For each floor point, the unit-ceiling distance at its azimuth from the camera.
+
+    The ceiling points' distances are interpolated linearly in azimuth; floor points outside
+    the ceiling points' azimuth span, or between two ceiling points more than ``max_gap_deg``
+    apart, get NaN.
+
+    Args:
+        camera: (2,) the camera's plan position, metres.
+        floor_xy: (N, 2) plan points of the wall-floor boundary, metres.
+        ceiling_xy: (M, 2) plan points of the wall-ceiling boundary on the unit plane
+            (:func:`intersect_unit_ceiling`), metres.
+        max_gap_deg: the widest azimuth gap interpolated over, degrees.
+
+    Returns:
+        (N,) unit-ceiling distances in metres (NaN where unpaired).
+
+    >>> ceiling = [[-0.1, 2], [0.1, 2], [3, 2.9]]   # at azimuths 92.9, 87.1 and 44.0 degrees
+    >>> pair_by_azimuth([0, 0], [[0, 3], [3, 3], [9, 0]], ceiling, max_gap_deg=50).round(3)
+    array([2.002, 4.124,   nan])
+    >>> pair_by_azimuth([0, 0], [[0, 3]], ceiling).tolist()   # a 5.7 degree gap: unpaired
+    [nan]
+    """
+    cam = np.asarray(camera, dtype=np.float64).reshape(2)
+    fl = np.asarray(floor_xy, dtype=np.float64).reshape(-1, 2) - cam
+    ce = np.asarray(ceiling_xy, dtype=np.float64).reshape(-1, 2) - cam
+    out = np.full(len(fl), np.nan)
+    if len(ce) < 2 or len(fl) == 0:
+        return out
+    ref = np.arctan2(ce[:, 1].mean(), ce[:, 0].mean())  # azimuths about the view direction
+    ac = np.angle(np.exp(1j * (np.arctan2(ce[:, 1], ce[:, 0]) - ref)))
+    af = np.angle(np.exp(1j * (np.arctan2(fl[:, 1], fl[:, 0]) - ref)))
+    order = np.argsort(ac)
+    ac, dc = ac[order], np.linalg.norm(ce[order], axis=1)
+    j = np.clip(np.searchsorted(ac, af), 1, len(ac) - 1)
+    ok = (af >= ac[0]) & (af <= ac[-1]) & (ac[j] - ac[j - 1] <= np.radians(max_gap_deg))
+    out[ok] = np.interp(af[ok], ac, dc)
+    return out
+
+
+def room_ceiling_height(
+    heights: ArrayLike, *, bin_m: float = 0.02, smooth: int = 5, min_pairs: int = 20,
+) -> float | None:
+    """The room's ceiling height above its floor: the mode of its floor/ceiling pairs.
+
+    The peak of the smoothed histogram, refined to the mean of the estimates within half the
+    smoothing window of it.
+
+    Args:
+        heights: (N,) per-pair estimates ``h + d_f / d_c``, metres.
+        bin_m: histogram bin, metres.
+        smooth: the histogram is smoothed by a box of this many bins.
+        min_pairs: fewer finite estimates give None.
+
+    Returns:
+        Metres, or None when there are too few pairs.
+
+    >>> room_ceiling_height([2.5] * 30 + [3.0] * 50 + [3.3] * 10)
+    3.0
+    """
+    h = np.asarray(heights, dtype=np.float64).ravel()
+    h = h[np.isfinite(h) & (h > 0)]
+    if len(h) < min_pairs:
+        return None
+    lo, hi = np.percentile(h, [1, 99])
+    edges = np.arange(lo - smooth * bin_m, hi + (smooth + 1) * bin_m, bin_m)
+    hist, edges = np.histogram(h, bins=edges)
+    sm = np.convolve(hist, np.ones(smooth) / smooth, mode="same")
+    k = int(np.argmax(sm))
+    centre = 0.5 * (edges[k] + edges[k + 1])
+    near = np.abs(h - centre) <= 0.5 * smooth * bin_m  # the mode's window, refined by its mean
+    return round(float(h[near].mean()), 6)
+
+
+def rescue_hidden_floor(
+    camera: ArrayLike, floor_xy: ArrayLike, unit_ceiling_dist: ArrayLike, camera_height: float,
+    ceiling_height: float, *, tolerance: float = 0.05,
+) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """Move floor points the ceiling shows to be hidden out to the wall.
+
+    A floor point at distance ``d_f`` whose ceiling pair puts the wall at
+    ``d = (ceiling_height - camera_height) d_c > (1 + tolerance) d_f`` is moved along its ray
+    to ``d``; other points are kept.
+
+    Args:
+        camera: (2,) the camera's plan position, metres.
+        floor_xy: (N, 2) plan points of the wall-floor boundary, metres.
+        unit_ceiling_dist: (N,) :func:`pair_by_azimuth` distances (NaN: unpaired, kept).
+        camera_height: the camera's height above the floor, metres.
+        ceiling_height: the room's ceiling height above the floor, metres.
+        tolerance: relative distance by which the ceiling must put the wall farther.
+
+    Returns:
+        ``(xy, rescued)``: (N, 2) plan points and the (N,) mask of moved points.
+
+    >>> xy, moved = rescue_hidden_floor([0, 0], [[0, 3], [0, 4]], [2.5, 2.05], 1.5, 3.1)
+    >>> xy.round(3).tolist(), moved.tolist()   # 1.6 m of ceiling above: walls at 4 and 3.28 m
+    ([[0.0, 4.0], [0.0, 4.0]], [True, False])
+    """
+    cam = np.asarray(camera, dtype=np.float64).reshape(2)
+    xy = np.asarray(floor_xy, dtype=np.float64).reshape(-1, 2).copy()
+    dc = np.asarray(unit_ceiling_dist, dtype=np.float64).reshape(-1)
+    if len(dc) != len(xy):
+        raise ValueError(f"{len(xy)} floor points but {len(dc)} ceiling distances")
+    above = ceiling_height - camera_height
+    df = np.linalg.norm(xy - cam, axis=1)
+    with np.errstate(invalid="ignore"):
+        wall = above * dc
+        rescued = np.isfinite(wall) & (above > 0) & (df > 0) & (wall > (1 + tolerance) * df)
+    xy[rescued] = cam + (xy[rescued] - cam) * (wall[rescued] / df[rescued])[:, None]
+    return xy, rescued
