@@ -224,3 +224,38 @@ def test_too_few_edges_fall_back_to_the_boundaries(square):
     res = make_plan(read_capture(square), options=PlanOptions(manhattan="lines"))
     assert res.warnings[0].startswith("only 0 straight edges in the photos")
     assert res.plan.room("room").area == pytest.approx(12.0, rel=0.005)
+
+
+def test_ceiling_rescues_a_wall_floor_boundary_hidden_by_furniture(tmp_path):
+    """A bench hides the foot of the right-hand wall in every corner photo (8 rows of floor
+    labelled wall): the rescue moves those points out to the wall the ceiling shows."""
+    from griha.geometry.runs import floor_upper_boundary
+    from griha.io import read_layout_png, write_layout_png
+
+    wide = {"width": 160, "height": 120, "focal": 80.0}  # level photos see floor and ceiling
+    root = write_fixture_capture(tmp_path / "cap", square_room(), **wide, pitch=0.0)
+    for f in read_capture(root).frames:
+        if f.kind == "corner":
+            lab = read_layout_png(root / f.layout)
+            for u, v in floor_upper_boundary(lab, border=0).astype(int):
+                if u > 0.5 * lab.shape[1]:
+                    lab[v + 1: v + 9, u] = lab[v, u]
+            write_layout_png(root / f.layout, lab)
+    capture = read_capture(root)
+    runs = {on: make_plan(capture, options=PlanOptions(resplit_walls=True, ceiling_rescue=on,
+                                                       wall_support="consensus"))
+            for on in (False, True)}
+    assert _score(runs[False], root).area_mape > 5.0  # measured: 10.1 %
+    assert _score(runs[True], root).area_mape < 1.0  # measured: 0.54 %
+    room = runs[True].rooms[0].to_dict()
+    assert room["ceiling_height"] == pytest.approx(2.8, abs=0.01)
+    assert 0.1 < room["hidden_floor_share"] < 0.4
+    assert "ceiling_height" not in runs[False].rooms[0].to_dict()
+
+
+def test_ceiling_out_of_view_is_a_warning_not_a_correction(square):
+    """The fixture's photos look down: no wall-ceiling boundary, so nothing is moved."""
+    res = make_plan(read_capture(square), options=PlanOptions(resplit_walls=True,
+                                                              ceiling_rescue=True))
+    assert any("to measure the ceiling height" in w for w in res.warnings)
+    assert res.plan.room("room").area == pytest.approx(12.0, rel=0.005)

@@ -104,6 +104,7 @@ def write_fixture_capture(
     stand_jitter: float = 0.0,
     height_jitter: float = 0.0,
     height_error: dict[str, float] | None = None,
+    pitch: float = -0.35,
 ) -> Path:
     """Photograph ``rooms`` with the capture protocol and write a capture folder.
 
@@ -155,8 +156,8 @@ def write_fixture_capture(
         shots = []
         for corner in range(len(room.polygon)):
             back = 0.25 + (rng.uniform(-stand_jitter, stand_jitter) if stand_jitter else 0.0)
-            p, yaw, pitch = corner_camera(room.polygon, corner, back=back)
-            shots.append(("corner", p, yaw, pitch))
+            shots.append(("corner", *corner_camera(room.polygon, corner, back=back,
+                                                    pitch=pitch)))
         for side, frac, dw in room.doors:
             a, b = room.polygon[side], room.polygon[(side + 1) % len(room.polygon)]
             centre = a + frac * (b - a)
@@ -165,12 +166,12 @@ def write_fixture_capture(
             p = room.polygon.mean(0)
             d = centre - p
             shots.append(("door", p, float(np.arctan2(-d[0], d[1])), -0.1))
-        for kind, p, yaw, pitch in shots:
+        for kind, p, yaw, shot_pitch in shots:
             pw = to_world_plan(p)
             yaw_w = yaw - world_yaw
             cam_h = 1.5 + (rng.uniform(-height_jitter, height_jitter) if height_jitter else 0.0)
             t_true = np.array([pw[0], floor_y + cam_h, -pw[1]])
-            q_true = quat_from_yaw_pitch_roll(yaw_w, pitch, 0.0)
+            q_true = quat_from_yaw_pitch_roll(yaw_w, shot_pitch, 0.0)
             lab, dep = render_room(poly_w, K, width, height, t_true, q_true, floor_y,
                                    floor_y + ceiling_height)
             fid = f"f{k:04d}"
@@ -194,7 +195,7 @@ def write_fixture_capture(
                                          rng.normal(0, position_noise)])
             q_noisy = quat_from_yaw_pitch_roll(
                 yaw_w + np.radians(rng.normal(0, yaw_noise_deg)) if yaw_noise_deg else yaw_w,
-                pitch, 0.0,
+                shot_pitch, 0.0,
             )
             frames.append({
                 "id": fid, "image": f"images/{fid}.png", "room": room.id, "kind": kind,

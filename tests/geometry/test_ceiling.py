@@ -1,0 +1,95 @@
+"""Wall-ceiling rescue of hidden wall-floor boundary (a ray-cast room with a bench along a wall)."""
+
+import numpy as np
+import pytest
+
+from griha.geometry.boundary import FLOOR
+from griha.geometry.camera import quat_from_yaw_pitch_roll
+from griha.geometry.ceiling import (
+    ceiling_lower_boundary,
+    intersect_unit_ceiling,
+    pair_by_azimuth,
+    rescue_hidden_floor,
+    room_ceiling_height,
+)
+from griha.geometry.projection import intersect_floor
+from griha.geometry.raycast import render_room
+from griha.geometry.runs import floor_upper_boundary
+
+#: a 6 x 4 m room; the camera 1.5 m above the floor (floor_y 0), ceiling 2.9 m above the floor
+ROOM = np.array([[0.0, 0.0], [6.0, 0.0], [6.0, 4.0], [0.0, 4.0]])
+K = np.array([[200.0, 0.0, 160.0], [0.0, 200.0, 120.0], [0.0, 0.0, 1.0]])
+CAM = np.array([1.5, 1.0])  # plan
+T_WORLD = np.array([CAM[0], 1.5, -CAM[1]])
+
+
+def _photo(bench_rows: int = 0):
+    """Labels of a level photo towards the far corner (6, 4); a bench hides the foot of the
+    right-hand wall in ``bench_rows`` rows above the floor boundary (floor labelled wall)."""
+    d = np.array([6.0, 4.0]) - CAM
+    q = quat_from_yaw_pitch_roll(float(np.arctan2(-d[0], d[1])), 0.0, 0.0)
+    lab, _ = render_room(ROOM, K, 320, 240, T_WORLD, q, 0.0, 2.9)
+    if bench_rows:
+        uv = floor_upper_boundary(lab, border=0).astype(int)
+        for u, v in uv[uv[:, 0] > 200]:  # columns of the right-hand part of the photo
+            wall = lab[v - 1, u]
+            lab[v: v + bench_rows, u] = wall  # the boundary seen at the bench's foot
+            assert lab[v + bench_rows, u] == FLOOR
+    return lab, q
+
+
+def _distance_to_walls(xy):
+    """Metres from each plan point to the room's nearest wall."""
+    x, y = xy[:, 0], xy[:, 1]
+    return np.min(np.stack([x, 6.0 - x, y, 4.0 - y]), axis=0)
+
+
+def _pairs(lab, q):
+    xy, ok = intersect_floor(floor_upper_boundary(lab), K, T_WORLD, q, 0.0)
+    xy = xy[ok]
+    cxy, cok = intersect_unit_ceiling(ceiling_lower_boundary(lab), K, T_WORLD, q)
+    return xy, pair_by_azimuth(CAM, xy, cxy[cok])
+
+
+def test_pairs_measure_the_ceiling_height_above_the_floor():
+    lab, q = _photo()
+    xy, dc = _pairs(lab, q)
+    assert np.isfinite(dc).mean() > 0.95
+    heights = 1.5 + np.linalg.norm(xy - CAM, axis=1) / dc
+    # pixel edges (half a pixel) are the only error: the ceiling height to 2 %
+    assert room_ceiling_height(heights) == pytest.approx(2.9, rel=0.02)
+
+
+def test_hidden_boundary_is_moved_out_to_the_wall_and_visible_boundary_is_kept():
+    lab, q = _photo()
+    clean_xy, _ = _pairs(lab, q)
+    hidden, q = _photo(bench_rows=12)
+    xy, dc = _pairs(hidden, q)
+    h = 1.5 + np.linalg.norm(xy - CAM, axis=1) / dc
+    height = room_ceiling_height(h)
+    assert height == pytest.approx(2.9, rel=0.02)  # the visible stretches are the mode
+    before = _distance_to_walls(xy)
+    assert np.median(before[before > 0.2]) > 0.3  # the bench's foot is well inside the room
+    out, moved = rescue_hidden_floor(CAM, xy, dc, 1.5, height)
+    after = _distance_to_walls(out)
+    assert moved.sum() > 50
+    assert np.all(after[moved] < 0.1)  # 10 cm at 5 m: the ceiling boundary's pixel edges
+    assert np.median(after[moved]) < 0.05
+    np.testing.assert_array_equal(out[~moved], xy[~moved])
+    assert np.median(_distance_to_walls(clean_xy)) < 0.05
+
+
+def test_ceiling_height_needs_enough_pairs_and_lengths_must_match():
+    assert room_ceiling_height([2.9] * 10) is None
+    assert room_ceiling_height([np.nan] * 40) is None
+    with pytest.raises(ValueError, match="3 floor points but 2 ceiling distances"):
+        rescue_hidden_floor([0, 0], np.ones((3, 2)), [1.0, 1.0], 1.5, 2.9)
+
+
+def test_a_photo_without_ceiling_pairs_nothing():
+    lab, q = _photo()
+    lab[lab == 2] = 3  # no ceiling in view
+    xy, dc = _pairs(lab, q)
+    assert np.isnan(dc).all()
+    out, moved = rescue_hidden_floor(CAM, xy, dc, 1.5, 2.9)
+    assert not moved.any()
