@@ -51,9 +51,13 @@ def _cfg(tmp_path, data_roots, overrides):
     with initialize_config_dir(config_dir=str(CONFIGS), version_base="1.3"):
         cfg = compose("train_depth", overrides=[
             f"paths.root_dir={REPO_ROOT}", f"paths.output_dir={tmp_path / 'run'}", *overrides])
-    kind = "kitchen" if "RGBDFolder" in cfg.data.train._target_ else "synth"
     with open_dict(cfg):
-        cfg.data.root = str(data_roots[kind])
+        if "rgbd_root" in cfg.data:  # synthetic and real frames together
+            cfg.data.root = str(data_roots["synth"])
+            cfg.data.rgbd_root = str(data_roots["kitchen"])
+        else:
+            kind = "kitchen" if "RGBDFolder" in cfg.data.train._target_ else "synth"
+            cfg.data.root = str(data_roots[kind])
     return cfg
 
 
@@ -95,7 +99,7 @@ def test_one_step_run_writes_record_logs_checkpoint_and_weights(tmp_path, data_r
 @pytest.mark.parametrize("exp", [None, *EXPERIMENTS])
 def test_every_experiment_fast_dev_run(tmp_path, data_roots, exp):
     extra = []
-    if exp == "depth_finetune_7scenes":
+    if exp in ("depth_finetune_7scenes", "depth_mixed_cpu"):  # they start from weights
         extra += [f"model.init_weights={_tiny_weights(tmp_path / 'init.pt')}"]
     cfg = _cfg(tmp_path, data_roots, [
         *([f"+exp={exp}"] if exp else []), "trainer.fast_dev_run=true", "logger=none",
@@ -148,3 +152,16 @@ def test_griha_depth_command_writes_contract_pngs(tmp_path):
                  "--weights", str(weights)]) == 1
     assert main(["depth", str(tmp_path / "missing.jpg"), "--out", str(out),
                  "--weights", str(weights)]) == 1
+
+
+def test_mixed_data_repeats_the_real_frames_next_to_the_synthetic_ones(tmp_path, data_roots):
+    from hydra.utils import instantiate
+
+    cfg = _cfg(tmp_path, data_roots, ["+exp=depth_mixed_cpu", *TINY])
+    dm = instantiate(cfg.data)
+    synth, *real = dm.train_set.datasets
+    assert len(real) == 4 and all(type(d).__name__ == "RGBDFolderDataset" for d in real)
+    assert len(real[0]) == 3  # the kitchen fixture's frames 0, 2, 4 (train: 0-399)
+    assert len(dm.train_set) == len(synth) + 4 * 3
+    assert [type(d).__name__ for d in dm.val_set.datasets] == ["CaptureDepthDataset",
+                                                              "RGBDFolderDataset"]

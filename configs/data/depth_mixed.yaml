@@ -1,0 +1,65 @@
+# Synthetic-world captures and real RGB-D frames together (7-Scenes redkitchen, its fixed split:
+# train 0-399, val 400-479, test 480-598). The real training frames are listed `4` times
+# (YAML alias), so they make about 15 % of the samples next to the synthetic train split's.
+_target_: griha.data.depth.DepthDataModule
+root: ${paths.data_dir}/generated/synth
+rgbd_root: ${paths.root_dir}/../shared/datasets/7scenes-redkitchen
+presets: [classrooms, labs, offices]
+image_size: [160, 120]  # (W, H) network input; the output is half of it
+max_frames: null        # cap per dataset and split, for quick runs
+synth_val_frames: 150   # evenly spread over the presets' val floors
+cache: true
+batch_size: 8
+num_workers: 0
+train:
+  - _target_: griha.data.depth.CaptureDepthDataset
+    root: ${data.root}
+    presets: ${data.presets}
+    split: train
+    image_size: ${data.image_size}
+    cache: ${data.cache}
+    max_frames: ${data.max_frames}
+    augment: &augment
+      _target_: griha.data.depth.DepthAugment
+      flip: 0.5
+      channel_swap: 0.25
+      color_jitter: 0.15
+  - &rgbd_train
+    _target_: griha.data.depth.RGBDFolderDataset
+    root: ${data.rgbd_root}
+    split: train
+    image_size: ${data.image_size}
+    cache: ${data.cache}
+    max_frames: ${data.max_frames}
+    augment: *augment
+  - *rgbd_train
+  - *rgbd_train
+  - *rgbd_train
+val:
+  - _target_: griha.data.depth.CaptureDepthDataset
+    root: ${data.root}
+    presets: ${data.presets}
+    split: val
+    image_size: ${data.image_size}
+    cache: ${data.cache}
+    max_frames: ${data.synth_val_frames}
+  - _target_: griha.data.depth.RGBDFolderDataset
+    root: ${data.rgbd_root}
+    split: val
+    image_size: ${data.image_size}
+    cache: ${data.cache}
+    max_frames: ${data.max_frames}
+test:
+  - _target_: griha.data.depth.CaptureDepthDataset
+    root: ${data.root}
+    presets: ${data.presets}
+    split: test
+    image_size: ${data.image_size}
+    cache: ${data.cache}
+    max_frames: ${data.max_frames}
+  - _target_: griha.data.depth.RGBDFolderDataset
+    root: ${data.rgbd_root}
+    split: test
+    image_size: ${data.image_size}
+    cache: ${data.cache}
+    max_frames: ${data.max_frames}
