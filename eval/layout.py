@@ -37,7 +37,12 @@ def evaluate(predictor, captures, limit: int | None = None) -> list[dict]:
 
     from griha.data.layout_targets import boundary_maps, layout_corners, room_type
     from griha.io import read_capture
-    from griha.metrics.layout import boundary_pixel_error, lsun_corner_error, lsun_pixel_error
+    from griha.metrics.layout import (
+        boundary_pixel_error,
+        boundary_row_error,
+        lsun_corner_error,
+        lsun_pixel_error,
+    )
 
     rows = []
     for cap_dir in captures:
@@ -55,6 +60,8 @@ def evaluate(predictor, captures, limit: int | None = None) -> list[dict]:
             net_wh = pred.boundary.shape[:0:-1]
             true_small = cv2.resize(true, net_wh, interpolation=cv2.INTER_NEAREST)
             t_type = room_type(true)
+            floor = boundary_row_error(pred.labels, true, "floor")
+            ceiling = boundary_row_error(pred.labels, true, "ceiling")
             rows.append({
                 "capture": str(cap_dir), "frame": frame.id, "kind": frame.kind,
                 "true_room_type": t_type, "pred_room_type": pred.layout.room_type,
@@ -63,6 +70,9 @@ def evaluate(predictor, captures, limit: int | None = None) -> list[dict]:
                                                   layout_corners(true).points, (h, w)),
                 "boundary_pixel_error": boundary_pixel_error(
                     pred.boundary, boundary_maps(true_small, sigma=1.0)),
+                "floor_columns": floor["columns"], "floor_abs_px": floor["mean_abs_px"],
+                "floor_below_share": floor["below_share"],
+                "ceiling_columns": ceiling["columns"], "ceiling_abs_px": ceiling["mean_abs_px"],
             })  # fmt: skip
         if limit is not None and len(rows) >= limit:
             break
@@ -82,7 +92,22 @@ def summarise(rows: list[dict]) -> dict[str, float]:
             if typed else float("nan")
         ),
         "boundary_pixel_error_pct": mean("boundary_pixel_error"),
+        **{key: _column_mean(rows, col, key.endswith("_pct"))
+           for key, col in (("floor_abs_px", "floor_abs_px"),
+                            ("floor_below_pct", "floor_below_share"),
+                            ("ceiling_abs_px", "ceiling_abs_px"))},
     }  # fmt: skip
+
+
+def _column_mean(rows: list[dict], key: str, percent: bool) -> float:
+    """Mean of a per-column boundary statistic over all compared image columns."""
+    cols = "ceiling_columns" if key.startswith("ceiling") else "floor_columns"
+    w = np.array([r[cols] for r in rows], dtype=float)
+    v = np.array([r[key] for r in rows], dtype=float)
+    ok = w > 0
+    if not ok.any():
+        return float("nan")
+    return (100.0 if percent else 1.0) * float(np.average(v[ok], weights=w[ok]))
 
 
 def main() -> int:
@@ -146,6 +171,18 @@ def main() -> int:
                      f"| {r['corner_error_pct']:.2f} | {r['pixel_error_pct']:.2f} "
                      f"| {r['room_type_acc_pct']:.1f} "
                      f"| {r['boundary_pixel_error_pct']:.2f} |")  # fmt: skip
+    lines += [
+        "",
+        "Wall-floor and wall-ceiling boundaries per image column at the photo's size "
+        "(`griha.metrics.layout.boundary_row_error`), over all columns where both the "
+        "predicted and the true layout have one: mean absolute error in pixels, and the share "
+        "of columns whose predicted floor boundary is more than 2 px below the true one "
+        "(the wall put too close, as where furniture hides its foot).",
+        "",
+        "| model | preset | floor boundary px | floor > 2 px low % | ceiling boundary px |",
+        "| --- | --- | ---: | ---: | ---: |",
+    ] + [f"| {r['model']} | {r['preset']} | {r['floor_abs_px']:.2f} | "
+         f"{r['floor_below_pct']:.1f} | {r['ceiling_abs_px']:.2f} |" for r in table]
     args.out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     args.out.with_suffix(".json").write_text(json.dumps(
         {"commit": commit, "argv": sys.argv, "weights": args.weights, "table": table},

@@ -1,7 +1,7 @@
 # @package _global_
 # Continue the bundled synthetic model (data/weights/depth.pt, the depth_synth_cpu
 # architecture) on synthetic and real frames together (configs/data/depth_mixed.yaml), the
-# learning rate annealed from 3e-4 to 1e-5 over 3 epochs (cosine): training on the synthetic
+# learning rate annealed from 3e-4 to 1e-5 over 5 epochs (cosine): training on the synthetic
 # world alone for longer got better there but worse on real photos, and fine-tuning on
 # 7-Scenes alone lost the synthetic accuracy.
 defaults:
@@ -23,10 +23,10 @@ model:
   scheduler:
     _target_: torch.optim.lr_scheduler.CosineAnnealingLR
     _partial_: true
-    T_max: 3
+    T_max: 5
     eta_min: 1.0e-5
 trainer:
-  max_epochs: 3
+  max_epochs: 5
   max_time: "00:00:55:00"
   log_every_n_steps: 20
-  val_check_interval: 330   # steps: twice per epoch (an epoch is ~660 steps)
+  val_check_interval: 0.5   # twice per epoch (an epoch is 523 steps on the full data)

@@ -22,7 +22,13 @@ import numpy as np
 from numpy.typing import ArrayLike
 from scipy.optimize import linear_sum_assignment
 
-__all__ = ["lsun_pixel_error", "lsun_corner_error", "boundary_pixel_error", "room_type_accuracy"]
+__all__ = [
+    "lsun_pixel_error",
+    "lsun_corner_error",
+    "boundary_pixel_error",
+    "boundary_row_error",
+    "room_type_accuracy",
+]
 
 
 def lsun_pixel_error(pred: ArrayLike, true: ArrayLike) -> float:
@@ -119,3 +125,56 @@ def room_type_accuracy(pred: ArrayLike, true: ArrayLike) -> float:
     if not keep.any():
         return float("nan")
     return float(np.mean(p[keep] == t[keep]))
+
+
+def boundary_row_error(
+    pred: ArrayLike, true: ArrayLike, region: str = "floor", *, threshold: float = 2.0,
+) -> dict[str, float]:
+    """Per image column, how far a predicted layout's floor or ceiling boundary is from the true.
+
+    The floor's upper boundary against walls (``region="floor"``,
+    :func:`griha.geometry.runs.floor_upper_boundary`) or the ceiling's lower boundary
+    (``"ceiling"``, :func:`griha.geometry.ceiling.ceiling_lower_boundary`), compared in the
+    columns where both label maps have one. For the floor, a boundary predicted *below* the
+    true one (larger ``v``) puts the wall too close to the camera: what furniture along a wall
+    does to a learned boundary.
+
+    Args:
+        pred: (H, W) predicted contract label map.
+        true: (H, W) true label map.
+        region: ``"floor"`` or ``"ceiling"``.
+        threshold: pixels; the shares count columns off by more than this.
+
+    Returns:
+        ``{"columns", "mean_abs_px", "below_share", "above_share"}`` (NaN errors when no
+        column has both boundaries).
+
+    >>> true = np.array([[2, 2, 2, 2], [3, 3, 4, 4], [3, 3, 4, 4], [1, 1, 1, 1], [1, 1, 1, 1]])
+    >>> pred = true.copy(); pred[3, 2:] = 4      # the right wall's foot one row lower
+    >>> boundary_row_error(pred, true, threshold=0.5)
+    {'columns': 4, 'mean_abs_px': 0.5, 'below_share': 0.5, 'above_share': 0.0}
+    """
+    from griha.geometry.ceiling import ceiling_lower_boundary
+    from griha.geometry.runs import floor_upper_boundary
+
+    extract = {"floor": floor_upper_boundary, "ceiling": ceiling_lower_boundary}.get(region)
+    if extract is None:
+        raise ValueError(f"region: expected 'floor' or 'ceiling', got {region!r}")
+    p, t = np.asarray(pred), np.asarray(true)
+    if p.shape != t.shape:
+        raise ValueError(f"label maps differ in size: {p.shape} vs {t.shape}")
+
+    def rows(lab):
+        out = np.full(lab.shape[1], np.nan)
+        uv = extract(lab.astype(np.uint8), border=0)
+        out[uv[:, 0].astype(int)] = uv[:, 1]
+        return out
+
+    d = rows(p) - rows(t)
+    d = d[np.isfinite(d)]
+    if len(d) == 0:
+        return {"columns": 0, "mean_abs_px": float("nan"), "below_share": float("nan"),
+                "above_share": float("nan")}
+    return {"columns": len(d), "mean_abs_px": float(np.abs(d).mean()),
+            "below_share": float((d > threshold).mean()),
+            "above_share": float((d < -threshold).mean())}

@@ -55,3 +55,22 @@ def test_boundary_error_and_room_type_accuracy():
     assert boundary_pixel_error(t, t) == 0.0
     assert boundary_pixel_error(p, t) == pytest.approx(2 / 60)
     assert room_type_accuracy([5, 4, 1], [5, 5, -1]) == 0.5
+
+
+def test_boundary_row_error_is_zero_for_identical_maps_and_counts_a_known_shift():
+    from griha.metrics.layout import boundary_row_error
+
+    lab = np.full((20, 10), 3, np.uint8)
+    lab[:4] = 2  # ceiling rows 0-3
+    lab[12:] = 1  # floor from row 12
+    same = boundary_row_error(lab, lab)
+    assert same == {"columns": 10, "mean_abs_px": 0.0, "below_share": 0.0, "above_share": 0.0}
+    pred = lab.copy()
+    pred[12:15, :4] = 3  # furniture: the floor seen from row 15 in 4 of 10 columns
+    pred[4:7, :] = 2  # the ceiling boundary 3 rows low everywhere
+    floor = boundary_row_error(pred, lab, "floor")
+    assert floor == {"columns": 10, "mean_abs_px": 1.2, "below_share": 0.4, "above_share": 0.0}
+    ceiling = boundary_row_error(pred, lab, "ceiling")
+    assert ceiling["mean_abs_px"] == 3.0 and ceiling["below_share"] == 1.0
+    with pytest.raises(ValueError, match="region"):
+        boundary_row_error(pred, lab, "wall")
