@@ -60,6 +60,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--wall-support", choices=["points", "consensus"], default=None,
                    help="floorplane: a side's wall is the group with most points or the offset "
                         "most photos agree on (default: consensus for model layouts)")
+    g.add_argument("--ceiling-rescue", action=argparse.BooleanOptionalAction, default=None,
+                   help="floorplane: move wall-floor boundary hidden by furniture out to the "
+                        "wall the wall-ceiling boundary shows (default: on for model layouts)")
 
 
 # ----------------------------------------------------------------------------- outputs
@@ -264,7 +267,8 @@ def _options(args: argparse.Namespace):
 
     return PlanOptions(local=args.local, global_=args.global_, boundary=args.boundary,
                        shared_walls=args.shared_walls, floor=args.floor,
-                       manhattan=args.manhattan, wall_support=args.wall_support)
+                       manhattan=args.manhattan, wall_support=args.wall_support,
+                       ceiling_rescue=args.ceiling_rescue)
 
 
 def plan_one(capture_dir: Path, out_dir: Path, method: str, depth: str, layout: str,
