@@ -1,8 +1,9 @@
 """Write the model card of a bundled depth weights file from its own record and result tables.
 
     python eval/depth_card.py --weights data/weights/depth.pt --run outputs/depth/RUN \
-        --eval results/depth_synth_cpu.md --finetune-eval results/depth_finetune_7scenes.md \
-        --bench results/depth_bench_cpu_1thread.md --out data/weights/depth.md
+        --eval results/depth_mixed_cpu.md \
+        --section "Stage 1 alone (synthetic only)=results/depth_synth_cpu.md" \
+        --bench results/depth_bench_cpu_1thread.md --notes NOTES.md --out data/weights/depth.md
 
 Everything in the card comes from files written by the repo's commands: the weights' embedded
 metadata (task, seed, config, in-training metrics), the run's ``run.json`` (command line,
@@ -27,12 +28,28 @@ def _section(path: Path | None, title: str) -> list[str]:
     return [f"## {title}", f"(from `{path}`)", *body, ""]
 
 
+def _datasets(node) -> str:
+    """One line per training / validation dataset of a (resolved) data config node."""
+    items = node if isinstance(node, list) else [node]
+    parts: list[str] = []
+    for d in items:
+        kind = str(d.get("_target_", "?")).rsplit(".", 1)[-1]
+        what = (f"synthetic world `{d.get('root')}` {d.get('presets')}" if kind ==
+                "CaptureDepthDataset" else f"RGB-D folder `{d.get('root')}`")
+        cap = d.get("max_frames")
+        desc = f"{what}, {d.get('split')} split" + (f" (max {cap} frames)" if cap else "")
+        parts.append(desc)
+    counted = {p: parts.count(p) for p in dict.fromkeys(parts)}
+    return "; ".join(p if n == 1 else f"{p}, listed {n} times" for p, n in counted.items())
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description="depth model card")
     ap.add_argument("--weights", type=Path, required=True)
     ap.add_argument("--run", type=Path, required=True, help="the training run's output folder")
     ap.add_argument("--eval", type=Path, default=None)
-    ap.add_argument("--finetune-eval", type=Path, default=None)
+    ap.add_argument("--section", action="append", default=[], metavar="TITLE=PATH",
+                    help="another evaluation table to include, under TITLE (repeatable)")
     ap.add_argument("--bench", type=Path, default=None)
     ap.add_argument("--notes", type=Path, default=None, help="markdown appended verbatim")
     ap.add_argument("--out", type=Path, required=True)
@@ -59,10 +76,8 @@ def main(argv: list[str] | None = None) -> int:
         f"`{record.get('commit')}`, torch {record.get('torch')}, finished "
         f"{record.get('time')}, {int(blob['meta'].get('metrics', {}).get('global_step', 0))} "
         "optimisation steps.",
-        f"- Data: synthetic world `{data.get('root')}`, presets {data.get('presets')}, train "
-        "split; validation / checkpoint selection on "
-        f"{data.get('val', {}).get('presets')} val (max {data.get('val', {}).get('max_frames')} "
-        "frames, metric val/abs_rel).",
+        f"- Training data: {_datasets(data.get('train', {}))}. Validation / checkpoint "
+        f"selection (val/abs_rel): {_datasets(data.get('val', {}))}.",
         "- Loss: (1 - SSIM)/2 + image-gradient L1 + 0.1 L1 on max_depth/depth (the paper's); "
         "augmentation: horizontal flip, channel permutation, mild colour jitter.",
         "- Resolved config: `config.yaml` and `run.json` in the run folder; embedded in the "
@@ -79,7 +94,9 @@ def main(argv: list[str] | None = None) -> int:
             lines.append(f"| {key} | {value:.4f} |")
     lines.append("")
     lines += _section(args.eval, "Evaluation (synthetic test split per preset, 7-Scenes)")
-    lines += _section(args.finetune_eval, "The same network fine-tuned on 7-Scenes frames 0-399")
+    for item in args.section:
+        title, _, path = item.rpartition("=")
+        lines += _section(Path(path), title or Path(path).stem)
     lines += _section(args.bench, "CPU benchmark")
     if args.notes and args.notes.is_file():
         lines += [args.notes.read_text()]

@@ -2,7 +2,8 @@
 
 Sources (all under ``results/``):
 
-- Table 1 (depth): ``depth_synth_cpu.csv`` (bundled model) and ``depth_finetune_7scenes.csv``
+- Table 1 (depth): ``depth_mixed_cpu.csv`` (bundled model), ``depth_synth_cpu.csv`` (its first,
+  synthetic-only stage) and ``depth_finetune_7scenes.csv``
   (the 7-Scenes fine-tuned model), written by ``eval/depth.py``.
 - Table 2 (layout): ``layout_synth.csv`` (per photo) written by ``eval/layout.py``.
 - Table 3 (plans): ``runs/plans/*.json`` written by ``eval/tables.py`` jobs.
@@ -97,13 +98,17 @@ def _csv_comment(path: Path) -> str:
 
 
 def table1(results: Path) -> str | None:
-    """Depth: bundled model per synthetic preset and on 7-Scenes; fine-tuned model on 7-Scenes."""
+    """Depth: the bundled model and its synthetic-only first stage per synthetic preset and on
+    7-Scenes; the first stage fine-tuned on 7-Scenes alone, on 7-Scenes."""
     cols = ["delta1", "abs_rel", "rmse", "ssim", "psnr"]
     body = []
-    for name, label in (("depth_synth_cpu.csv", "bundled `depth.pt`"),
-                        ("depth_finetune_7scenes.csv", "7-Scenes fine-tuned")):
+    for name, label, only_7scenes in (
+        ("depth_mixed_cpu.csv", "bundled `depth.pt` (synthetic + 7-Scenes)", False),
+        ("depth_synth_cpu.csv", "stage 1 alone (synthetic only)", False),
+        ("depth_finetune_7scenes.csv", "stage 1 fine-tuned on 7-Scenes alone", True),
+    ):
         for r in _read_csv(results / name):
-            if label != "bundled `depth.pt`" and not r["dataset"].startswith("7scenes"):
+            if only_7scenes and not r["dataset"].startswith("7scenes"):
                 continue
             body.append([label, r["dataset"], r["protocol"], r.get("images", "")]
                         + [float(r[c]) for c in cols])
@@ -203,10 +208,11 @@ def render_all(results_dir: str | Path, commit: str) -> str:
 
     t1 = table1(results)
     parts.append("### Table 1 — depth (synthetic test split, 7-Scenes)\n")
-    parts.append("Command: `python eval/depth.py --weights data/weights/depth.pt --tag synth_cpu` "
-                 "and `--weights data/weights/depth.7scenes.pt --tag finetune_7scenes` (write "
-                 "`results/depth_*.csv`); 7-Scenes test = frames 480–598, not used for "
-                 "fine-tuning; `median`: after per-image median scaling. SSIM and "
+    parts.append("Command: `python eval/depth.py --weights data/weights/depth.pt --tag mixed_cpu` "
+                 "(the stage-1 and fine-tuned rows: the same command on their weights, tags "
+                 "`synth_cpu` and `finetune_7scenes`; see `data/weights/depth.md`); 7-Scenes "
+                 "test = frames 480–598 of the same kitchen sequence, not used for training; "
+                 "`median`: after per-image median scaling. SSIM and "
                  "PSNR on depth clipped to [0, 10] m and scaled to [0, 1] (data range 1), valid "
                  "pixels only.\n")
     parts.append(t1 or "_not run yet_")
