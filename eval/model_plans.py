@@ -1,0 +1,153 @@
+"""Plan error with the layout network on many synthetic captures, for back-end variants.
+
+    python eval/model_plans.py [--roots data/generated/synth] [--splits test train]
+        [--limit 8] [--bench data/generated/bench/320x240]
+        [--variant default --variant "no-ceiling-rescue:ceiling_rescue=false"]
+        [--out results/model_plans]
+
+The benchmark's 5 floors per preset are few for comparing back-end choices with a learned
+layout: a single room whose photos see almost no floor moves a preset's mean by several
+points. This pools captures the layout network never saw in training (the synthetic world's
+test split, its train split, which trains depth and doors but not layout, and optionally the
+benchmark floors that ``eval/tables.py`` cached) and runs the pipeline in-process on each,
+``layout="model"`` with the capture's own depth and no doors (doors do not move rooms), once
+per variant. A variant is ``NAME`` or ``NAME:KEY=VALUE,KEY=VALUE`` with
+:class:`griha.pipeline.PlanOptions` fields (values parsed as Python literals, ``true`` /
+``false`` / ``none`` accepted). Writes ``<out>.csv`` (one row per capture and variant) and
+``<out>.md`` (mean, median and 90th percentile per preset and variant).
+"""
+
+from __future__ import annotations
+
+import argparse
+import ast
+import csv
+import sys
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+PRESETS = ["classrooms", "offices", "labs"]
+
+
+def parse_variant(text: str) -> tuple[str, dict]:
+    """``"NAME:KEY=VALUE,..."`` -> ``(NAME, {KEY: value})``.
+
+    >>> parse_variant("no-rescue:ceiling_rescue=false,ceiling_tolerance=0.1")
+    ('no-rescue', {'ceiling_rescue': False, 'ceiling_tolerance': 0.1})
+    >>> parse_variant("default")
+    ('default', {})
+    """
+    from dataclasses import fields
+
+    from griha.pipeline import PlanOptions
+
+    name, _, spec = text.partition(":")
+    known = {f.name for f in fields(PlanOptions)}
+    out: dict = {}
+    for item in filter(None, spec.split(",")):
+        key, eq, value = item.partition("=")
+        key = key.strip()
+        if not eq or key not in known:
+            raise SystemExit(f"--variant {text!r}: {item!r} is not KEY=VALUE with KEY one of "
+                             f"PlanOptions' fields ({', '.join(sorted(known))})")
+        lit = {"true": "True", "false": "False", "none": "None"}.get(value.strip().lower(),
+                                                                     value.strip())
+        try:
+            out[key] = ast.literal_eval(lit)
+        except (ValueError, SyntaxError):
+            out[key] = value.strip()  # a plain string such as floor=capture
+    return name, out
+
+
+def collect(roots: Path, splits: list[str], limit: int | None, bench: Path | None,
+            preset: str) -> list[tuple[str, Path]]:
+    """``(source, capture folder)`` pairs of one preset."""
+    from griha.data.layout import find_captures
+
+    caps = []
+    for split in splits:
+        found = find_captures([str(roots / preset)], split)
+        caps += [(split, c) for c in (found[:limit] if limit else found)]
+    if bench is not None:
+        caps += [("bench", c) for c in sorted(bench.glob(f"{preset}_9*_seeded_noise_default"))
+                 if (c / "capture.json").is_file()]
+    return caps
+
+
+def main(argv: list[str] | None = None) -> int:
+    from tqdm import tqdm
+
+    from griha.io import read_capture
+    from griha.metrics.plan import score_plan
+    from griha.pipeline import PlanOptions, make_plan
+    from griha.runrecord import git_commit
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--roots", type=Path, default=Path("data/generated/synth"))
+    ap.add_argument("--splits", nargs="+", default=["test", "train"])
+    ap.add_argument("--limit", type=int, default=8, help="captures per preset and split")
+    ap.add_argument("--bench", type=Path, default=None,
+                    help="also the benchmark floors cached by eval/tables.py (a folder)")
+    ap.add_argument("--presets", nargs="+", default=PRESETS)
+    ap.add_argument("--variant", action="append", default=None)
+    ap.add_argument("--out", type=Path, default=Path("results/model_plans"))
+    args = ap.parse_args(argv)
+    variants = [parse_variant(v) for v in (args.variant or
+                                           ["default", "no-ceiling-rescue:ceiling_rescue=false"])]
+    t0 = time.time()
+    rows = []
+    for preset in args.presets:
+        caps = collect(args.roots, args.splits, args.limit, args.bench, preset)
+        if not caps:
+            print(f"eval/model_plans.py: no captures for {preset} under {args.roots}",
+                  file=sys.stderr)
+            return 2
+        for source, cap_dir in tqdm(caps, desc=preset):
+            capture = read_capture(cap_dir, check_files=False)
+            for name, opts in variants:
+                with warnings.catch_warnings():
+                    warnings.simplefilter("ignore")
+                    res = make_plan(capture, layout="model", depth="oracle", doors="none",
+                                    options=PlanOptions(**opts))
+                s = score_plan(res.plan, capture.ground_truth)
+                rows.append({"preset": preset, "variant": name, "source": source,
+                             "capture": str(cap_dir), "area_mape": s.area_mape,
+                             "aspect_mape": s.aspect_mape, "missing_rooms": len(s.missing)})
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    with open(args.out.with_suffix(".csv"), "w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    lines = [
+        "# Plan error with the layout network, pooled synthetic captures",
+        "",
+        f"Command: `python eval/model_plans.py {' '.join(sys.argv[1:] if argv is None else argv)}`"
+        "  ",
+        f"Commit: `{git_commit()}`; {time.time() - t0:.0f} s. Per capture: `make_plan(layout="
+        "'model', depth='oracle', doors='none')` (bundled layout weights), area and aspect "
+        "MAPE by the contract's metric (`griha score`). Captures: splits "
+        f"{', '.join(args.splits)} (at most {args.limit} each)"
+        + (" and the cached benchmark floors" if args.bench else "") + ".",
+        "",
+        "| preset | variant | options | captures | area MAPE % | median | 90th pct. "
+        "| aspect MAPE % |",
+        "| --- | --- | --- | ---: | ---: | ---: | ---: | ---: |",
+    ]
+    for preset in args.presets:
+        for name, opts in variants:
+            sel = [r for r in rows if r["preset"] == preset and r["variant"] == name]
+            a = np.array([r["area_mape"] for r in sel])
+            b = np.array([r["aspect_mape"] for r in sel])
+            spec = ", ".join(f"{k}={v}" for k, v in opts.items()) or "defaults"
+            lines.append(f"| {preset} | {name} | {spec} | {len(sel)} | {a.mean():.2f} | "
+                         f"{np.median(a):.2f} | {np.percentile(a, 90):.2f} | {b.mean():.2f} |")
+    args.out.with_suffix(".md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

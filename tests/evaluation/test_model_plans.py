@@ -1,0 +1,40 @@
+"""eval/model_plans.py: variant parsing and one pooled run on the bundled offices sample."""
+
+import csv
+import importlib.util
+import shutil
+
+import pytest
+
+from _helpers import REPO_ROOT
+
+
+def _module():
+    spec = importlib.util.spec_from_file_location("model_plans",
+                                                  REPO_ROOT / "eval" / "model_plans.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_variants_name_plan_options_and_reject_unknown_keys():
+    mp = _module()
+    assert mp.parse_variant("cap:floor=capture,ceiling_rescue=none") == (
+        "cap", {"floor": "capture", "ceiling_rescue": None})
+    with pytest.raises(SystemExit, match="not KEY=VALUE"):
+        mp.parse_variant("bad:no_such_option=1")
+
+
+def test_pooled_run_scores_every_capture_once_per_variant(tmp_path):
+    mp = _module()
+    shutil.copytree(REPO_ROOT / "data" / "samples" / "offices",
+                    tmp_path / "roots" / "offices" / "test" / "offices-test-0000")
+    out = tmp_path / "out" / "plans"
+    assert mp.main(["--roots", str(tmp_path / "roots"), "--splits", "test", "--presets",
+                    "offices", "--variant", "default", "--variant",
+                    "off:ceiling_rescue=false", "--out", str(out)]) == 0
+    rows = list(csv.DictReader(open(out.with_suffix(".csv"))))
+    assert [r["variant"] for r in rows] == ["default", "off"]
+    assert all(0.0 <= float(r["area_mape"]) < 100.0 for r in rows)
+    text = out.with_suffix(".md").read_text()
+    assert "| offices | off | ceiling_rescue=False | 1 |" in text
