@@ -123,6 +123,8 @@ def main() -> int:
     parser.add_argument("--split", default="test")
     parser.add_argument("--limit", type=int, default=None, help="frames per preset at most")
     parser.add_argument("--out", type=Path, default=Path("results/layout_synth"))
+    parser.add_argument("--input-size", type=int, nargs=2, default=None, metavar=("H", "W"),
+                        help="run the networks at this input size instead of their own")
     parser.add_argument("--type-source", nargs="+", default=["head"], choices=["head", "maps"],
                         help="LSUN template from the room-type head, or judged from the maps")
     args = parser.parse_args()
@@ -132,6 +134,8 @@ def main() -> int:
             for name, path in _parse_weights(args.weights) for src in args.type_source]
     for name, path, src in runs:
         predictor = LayoutPredictor.from_weights(path, use_room_type_head=src == "head")
+        if args.input_size:
+            predictor.input_size = (args.input_size[0], args.input_size[1])
         for preset in args.presets:
             caps = find_captures([str(Path(args.roots) / preset)], args.split)
             if not caps:
