@@ -4,8 +4,9 @@
 # data/make_synthetic.py, which the earlier stages, trained on 120x160 renders, never saw),
 # cosine 3e-4 -> 1e-5 over 3 epochs (1269 steps), about 30 minutes on one core. The network
 # is fully convolutional with a pooled room-type head, so the same weights take any input
-# size; run at 180x240 without this fine-tune they are much worse (LSUN pixel error 2.9 ->
-# 9.5 % in classrooms). Target widths scale with the input (boundary sigma 2.25 px, corners
+# size; run at 180x240 without this fine-tune they are much worse (LSUN pixel error 2.6 ->
+# 8.3 % in classrooms on the test split, `python eval/layout.py --input-size 180 240`,
+# results/layout_synth_180x240_nofinetune.md). Target widths scale with the input (boundary sigma 2.25 px, corners
 # 3 px).
 defaults:
   - layout_synth_cpu
