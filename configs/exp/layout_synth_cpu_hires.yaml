@@ -6,8 +6,8 @@
 # is fully convolutional with a pooled room-type head, so the same weights take any input
 # size; run at 180x240 without this fine-tune they are much worse (LSUN pixel error 2.6 ->
 # 8.3 % in classrooms on the test split, `python eval/layout.py --input-size 180 240`,
-# results/layout_synth_180x240_nofinetune.md). Target widths scale with the input (boundary sigma 2.25 px, corners
-# 3 px).
+# results/layout_synth_180x240_nofinetune.md). Target widths scale with the input (boundary
+# sigma 2.25 px, corners 3 px).
 defaults:
   - layout_synth_cpu
 
