@@ -93,6 +93,8 @@ def main(argv: list[str] | None = None) -> int:
                     help="also the benchmark floors cached by eval/tables.py (a folder)")
     ap.add_argument("--presets", nargs="+", default=PRESETS)
     ap.add_argument("--variant", action="append", default=None)
+    ap.add_argument("--layout-weights", type=Path, default=None,
+                    help="layout weights file (default: the bundled data/weights/layout.pt)")
     ap.add_argument("--out", type=Path, default=Path("results/model_plans"))
     args = ap.parse_args(argv)
     variants = [parse_variant(v) for v in (args.variant or
@@ -111,7 +113,9 @@ def main(argv: list[str] | None = None) -> int:
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
                     res = make_plan(capture, layout="model", depth="oracle", doors="none",
-                                    options=PlanOptions(**opts))
+                                    options=PlanOptions(**opts),
+                                    weights={"layout": args.layout_weights}
+                                    if args.layout_weights else None)
                 s = score_plan(res.plan, capture.ground_truth)
                 rows.append({"preset": preset, "variant": name, "source": source,
                              "capture": str(cap_dir), "area_mape": s.area_mape,
@@ -127,7 +131,8 @@ def main(argv: list[str] | None = None) -> int:
         f"Command: `python eval/model_plans.py {' '.join(sys.argv[1:] if argv is None else argv)}`"
         "  ",
         f"Commit: `{git_commit()}`; {time.time() - t0:.0f} s. Per capture: `make_plan(layout="
-        "'model', depth='oracle', doors='none')` (bundled layout weights), area and aspect "
+        "'model', depth='oracle', doors='none')` (layout weights "
+        f"`{args.layout_weights or 'data/weights/layout.pt'}`), area and aspect "
         "MAPE by the contract's metric (`griha score`). Captures: splits "
         f"{', '.join(args.splits)} (at most {args.limit} each)"
         + (" and the cached benchmark floors" if args.bench else "") + ".",

@@ -21,7 +21,9 @@ Nothing here reads ``sys.argv``; the CLI is :mod:`griha.commands.plan`.
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 from typing import Any, Literal
 
 import numpy as np
@@ -384,8 +386,9 @@ def needs_depth(method: str, floor_y: float | None, floor: str = "capture") -> b
     return method == "paper" or floor_y is None or floor == "depth"
 
 
-def _predictor(kind: str):
-    """The network wrapper class for ``kind`` (depth, layout, door), imported lazily."""
+def _predictor(kind: str, path: str | Path | None = None):
+    """The network wrapper for ``kind`` (depth, layout, doors), imported lazily, loaded from
+    ``path`` (None: the bundled weights)."""
     from griha.models import ModelUnavailableError
 
     module_name, cls_name = {
@@ -397,7 +400,7 @@ def _predictor(kind: str):
         import importlib
 
         module = importlib.import_module(module_name)
-        return getattr(module, cls_name).from_weights(None)
+        return getattr(module, cls_name).from_weights(None if path is None else Path(path))
     except (ImportError, AttributeError, ModelUnavailableError, FileNotFoundError) as exc:
         raise PipelineError(
             f"no {kind} model available ({exc}); use --{kind} oracle to read the capture's "
@@ -413,10 +416,13 @@ def load_inputs(
     layout: Source = "oracle",
     doors: Source | Literal["none"] = "oracle",
     options: PlanOptions | None = None,
+    weights: Mapping[str, str | Path] | None = None,
 ) -> Inputs:
     """Stage 1: per-photo layout, depth (only if needed) and door boxes.
 
     Network calls are batched: all the photos that need a model go in one ``predict`` call.
+    ``weights`` maps ``depth`` / ``layout`` / ``doors`` to weights files used instead of the
+    bundled ones.
 
     Raises:
         PipelineError: when a model is asked for but none is available.
@@ -450,7 +456,7 @@ def load_inputs(
                 continue  # door photos are optional support for walls
             layouts[f.id] = capture.load_layout(f)
     else:
-        predictor = _predictor("layout")
+        predictor = _predictor("layout", (weights or {}).get("layout"))
         preds = predictor.predict(image_batch(layout_frames))
         layouts = {f.id: np.asarray(p, dtype=np.uint8) for f, p in zip(layout_frames, preds,
                                                                            strict=True)}
@@ -465,7 +471,7 @@ def load_inputs(
         if depth == "oracle":
             depths = {f.id: capture.load_depth(f) for f in depth_frames}
         else:
-            predictor = _predictor("depth")
+            predictor = _predictor("depth", (weights or {}).get("depth"))
             preds = predictor.predict(image_batch(depth_frames))
             depths = {f.id: np.asarray(p, dtype=np.float32) for f, p in zip(depth_frames, preds,
                                                                                strict=True)}
@@ -496,7 +502,7 @@ def load_inputs(
                 continue
             boxes[f.id] = [{"box": [float(x) for x in b], "score": 1.0} for b in f.doors]
     elif doors == "model":
-        predictor = _predictor("doors")
+        predictor = _predictor("doors", (weights or {}).get("doors"))
         door_frames = list(frames)  # any photo may show a door
         preds = predictor.predict(image_batch(door_frames))
         for f, dets in zip(door_frames, preds, strict=True):
@@ -1014,6 +1020,7 @@ def make_plan(
     layout: Source = "oracle",
     doors: Source | Literal["none"] = "oracle",
     options: PlanOptions | None = None,
+    weights: Mapping[str, str | Path] | None = None,
 ) -> PlanResult:
     """Make a floor plan from a capture.
 
@@ -1025,6 +1032,8 @@ def make_plan(
         layout: ``oracle`` (the capture's layout files) or ``model``.
         doors: ``oracle`` (the frames' door boxes), ``model`` (the detector) or ``none``.
         options: :class:`PlanOptions` (defaults per method).
+        weights: ``depth`` / ``layout`` / ``doors`` -> a weights file for that ``model``
+            input instead of the bundled one.
 
     Returns:
         The :class:`PlanResult`.
@@ -1036,7 +1045,7 @@ def make_plan(
     t_start = time.perf_counter()
     opts = (options or PlanOptions()).resolved(method, layout)
     inputs = load_inputs(capture, method=method, depth=depth, layout=layout, doors=doors,
-                         options=opts)
+                         options=opts, weights=weights)
     t_geo, cpu_geo = time.perf_counter(), time.process_time()
     from threadpoolctl import threadpool_limits
 

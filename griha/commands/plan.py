@@ -34,6 +34,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="layout source")
     parser.add_argument("--doors", choices=["model", "oracle", "none"], default="model",
                         help="door boxes source")
+    for kind, flag in (("depth", "--depth-weights"), ("layout", "--layout-weights"),
+                       ("doors", "--door-weights")):
+        parser.add_argument(flag, type=Path, default=None, metavar="FILE",
+                            help=f"{kind} weights for --{kind} model (default: data/weights/)")
     parser.add_argument("--dump", action="store_true",
                         help="also write the depth, layout, door boxes and boundary overlays used")
     parser.add_argument("--force", action="store_true", help="write into a non-empty OUT_DIR")
@@ -272,7 +276,7 @@ def _options(args: argparse.Namespace):
 
 
 def plan_one(capture_dir: Path, out_dir: Path, method: str, depth: str, layout: str,
-             doors: str, options, dump: bool) -> tuple[int, str]:
+             doors: str, options, dump: bool, weights: dict | None = None) -> tuple[int, str]:
     """Plan one capture into ``out_dir``: ``(exit code, printed text)`` (worker-safe)."""
     from griha.io import CaptureError, read_capture
     from griha.pipeline import PipelineError, make_plan
@@ -280,7 +284,7 @@ def plan_one(capture_dir: Path, out_dir: Path, method: str, depth: str, layout: 
     try:
         capture = read_capture(capture_dir)
         result = make_plan(capture, method=method, depth=depth, layout=layout, doors=doors,
-                           options=options)
+                           options=options, weights=weights)
         rep = write_outputs(result, capture, out_dir, dump=dump)
     except (CaptureError, PipelineError) as exc:
         return 1, f"griha plan: {exc}"
@@ -317,7 +321,9 @@ def run(args: argparse.Namespace) -> int:
         print("griha plan: --workers must be at least 1", file=sys.stderr)
         return 1
     opts = _options(args)
-    jobs = [(c, o, args.method, args.depth, args.layout, args.doors, opts, args.dump)
+    weights = {k: v for k, v in (("depth", args.depth_weights), ("layout", args.layout_weights),
+                                 ("doors", args.door_weights)) if v is not None}
+    jobs = [(c, o, args.method, args.depth, args.layout, args.doors, opts, args.dump, weights)
             for c, o in zip(captures, outs, strict=True)]
     if len(jobs) == 1 or args.workers == 1:
         results = [_plan_one_star(j) for j in jobs]

@@ -113,3 +113,12 @@ def test_no_model_and_bad_input_messages(tmp_path, capsys, monkeypatch):
     assert main(["plan", str(broken), "--out", str(tmp_path / "o3"), *ORACLE]) == 1
     err = capsys.readouterr().err
     assert "frames[2].pose.rotation" in err
+
+
+def test_a_missing_weights_file_is_named(synth_capture, tmp_path, capsys):
+    out = tmp_path / "out"
+    missing = tmp_path / "nope.pt"
+    assert main(["plan", str(synth_capture), "--out", str(out), "--layout", "model",
+                 "--depth", "oracle", "--doors", "none", "--layout-weights", str(missing)]) == 1
+    err = capsys.readouterr().err
+    assert "no layout model available" in err and str(missing) in err
