@@ -92,22 +92,18 @@ def summarise(rows: list[dict]) -> dict[str, float]:
             if typed else float("nan")
         ),
         "boundary_pixel_error_pct": mean("boundary_pixel_error"),
-        **{key: _column_mean(rows, col, key.endswith("_pct"))
-           for key, col in (("floor_abs_px", "floor_abs_px"),
-                            ("floor_below_pct", "floor_below_share"),
-                            ("ceiling_abs_px", "ceiling_abs_px"))},
+        "floor_abs_px": _column_mean(rows, "floor_abs_px", "floor_columns"),
+        "floor_below_pct": 100 * _column_mean(rows, "floor_below_share", "floor_columns"),
+        "ceiling_abs_px": _column_mean(rows, "ceiling_abs_px", "ceiling_columns"),
     }  # fmt: skip
 
 
-def _column_mean(rows: list[dict], key: str, percent: bool) -> float:
-    """Mean of a per-column boundary statistic over all compared image columns."""
-    cols = "ceiling_columns" if key.startswith("ceiling") else "floor_columns"
-    w = np.array([r[cols] for r in rows], dtype=float)
+def _column_mean(rows: list[dict], key: str, columns: str) -> float:
+    """Mean of a per-photo boundary statistic, weighted by the photos' compared columns."""
+    w = np.array([r[columns] for r in rows], dtype=float)
     v = np.array([r[key] for r in rows], dtype=float)
     ok = w > 0
-    if not ok.any():
-        return float("nan")
-    return (100.0 if percent else 1.0) * float(np.average(v[ok], weights=w[ok]))
+    return float(np.average(v[ok], weights=w[ok])) if ok.any() else float("nan")
 
 
 def main() -> int:

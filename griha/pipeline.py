@@ -429,6 +429,7 @@ def load_inputs(
         CaptureError: when an oracle file is missing (the message names frame and field).
     """
     opts = options or PlanOptions()
+    weights = dict(weights or {})
     if method not in METHODS:
         raise PipelineError(f"unknown method {method!r}; expected one of {list(METHODS)}")
     for name, value in (("depth", depth), ("layout", layout)):
@@ -456,7 +457,7 @@ def load_inputs(
                 continue  # door photos are optional support for walls
             layouts[f.id] = capture.load_layout(f)
     else:
-        predictor = _predictor("layout", (weights or {}).get("layout"))
+        predictor = _predictor("layout", weights.get("layout"))
         preds = predictor.predict(image_batch(layout_frames))
         layouts = {f.id: np.asarray(p, dtype=np.uint8) for f, p in zip(layout_frames, preds,
                                                                            strict=True)}
@@ -471,7 +472,7 @@ def load_inputs(
         if depth == "oracle":
             depths = {f.id: capture.load_depth(f) for f in depth_frames}
         else:
-            predictor = _predictor("depth", (weights or {}).get("depth"))
+            predictor = _predictor("depth", weights.get("depth"))
             preds = predictor.predict(image_batch(depth_frames))
             depths = {f.id: np.asarray(p, dtype=np.float32) for f, p in zip(depth_frames, preds,
                                                                                strict=True)}
@@ -502,7 +503,7 @@ def load_inputs(
                 continue
             boxes[f.id] = [{"box": [float(x) for x in b], "score": 1.0} for b in f.doors]
     elif doors == "model":
-        predictor = _predictor("doors", (weights or {}).get("doors"))
+        predictor = _predictor("doors", weights.get("doors"))
         door_frames = list(frames)  # any photo may show a door
         preds = predictor.predict(image_batch(door_frames))
         for f, dets in zip(door_frames, preds, strict=True):
@@ -668,8 +669,14 @@ def _boundary_plan_points(o: FrameObservation, inputs: Inputs, max_points: int =
     uv = uv[::step]
     xy, ok = intersect_floor(uv, K, t, q, inputs.room_floor_y[f.room])
     xy = xy[ok]
+    return xy, _point_sigma(xy, cam), cam
+
+
+def _point_sigma(xy: NDArray[np.float64], cam: NDArray[np.float64]) -> NDArray[np.float64]:
+    """(N,) metres: a floor-boundary point's noise across its wall, growing with the square of
+    its distance from the camera (a pixel's footprint on the floor)."""
     r = np.linalg.norm(xy - cam, axis=1)
-    return xy, 0.01 + 0.004 * r**2, cam
+    return 0.01 + 0.004 * r**2
 
 
 def _rescue_hidden_floor(
@@ -703,8 +710,7 @@ def _rescue_hidden_floor(
             continue
         xy, _, cam = polys[fid]
         xy, moved = rescue_hidden_floor(cam, xy, dc, o.height, height, tolerance=tolerance)
-        r = np.linalg.norm(xy - cam, axis=1)
-        polys[fid] = (xy, 0.01 + 0.004 * r**2, cam)
+        polys[fid] = (xy, _point_sigma(xy, cam), cam)
         o.hidden_floor = float(moved.mean()) if len(moved) else 0.0
     return heights
 

@@ -93,8 +93,6 @@ def square_plan_dict(rooms=None, doors=None) -> dict:
     return {"format": "griha-plan", "version": 1, "units": "m", "rooms": rooms, "doors": doors}
 
 
-
-
 def write_start_weights(net_cfg, path: Path) -> Path:
     """Save freshly initialised weights of the network ``net_cfg`` describes (a Hydra node).
 

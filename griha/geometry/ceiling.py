@@ -30,9 +30,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from griha.geometry.boundary import CEILING, FIRST_WALL, check_layout
+from griha.geometry.boundary import CEILING, check_layout
 from griha.geometry.camera import pixel_rays_world, world_to_plan
 from griha.geometry.projection import MIN_RAY_DOWN
+from griha.geometry.runs import region_top_edge
 
 __all__ = [
     "ceiling_lower_boundary",
@@ -64,12 +65,9 @@ def ceiling_lower_boundary(
     [[0.0, 0.5], [1.0, 1.5], [2.0, 0.5]]
     """
     lab = check_layout(labels)
-    hit = (lab[:-1, :] == CEILING) & (lab[1:, :] >= FIRST_WALL)
-    has = hit.any(axis=0)
-    v = lab.shape[0] - 2 - np.argmax(hit[::-1], axis=0)  # bottom-most boundary ceiling pixel
-    u = np.arange(lab.shape[1])
-    keep = has & (u >= border) & (u < lab.shape[1] - border)
-    return np.stack([u[keep], v[keep] + 0.5], axis=-1).astype(np.float64)
+    uv = region_top_edge(lab[::-1], CEILING, border=border)  # the bottom-most, seen flipped
+    uv[:, 1] = lab.shape[0] - 1 - uv[:, 1]
+    return uv
 
 
 def intersect_unit_ceiling(

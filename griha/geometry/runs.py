@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 from griha.geometry.boundary import FIRST_WALL, FLOOR, check_layout
 
-__all__ = ["floor_upper_boundary", "split_axis_runs"]
+__all__ = ["floor_upper_boundary", "region_top_edge", "split_axis_runs"]
 
 
 def floor_upper_boundary(
@@ -40,10 +40,29 @@ def floor_upper_boundary(
     >>> floor_upper_boundary(lab, border=0).tolist()
     [[0.0, 1.5], [1.0, 0.5], [2.0, 1.5], [3.0, 0.5]]
     """
+    return region_top_edge(labels, FLOOR, border=border)
+
+
+def region_top_edge(
+    labels: NDArray[np.integer], region: int, *, border: int = 2
+) -> NDArray[np.float64]:
+    """Per image column, the edge above the topmost ``region`` pixel that has a wall above it.
+
+    The shared search of :func:`floor_upper_boundary` and (on the vertically flipped map)
+    :func:`griha.geometry.ceiling.ceiling_lower_boundary`.
+
+    Args:
+        labels: (H, W) contract label map.
+        region: the label searched for (``FLOOR``, ``CEILING``).
+        border: pixels dropped at the left and right image borders.
+
+    Returns:
+        (N, 2) float64 ``(u, v - 0.5)`` for the columns that have such a pixel, sorted by ``u``.
+    """
     lab = check_layout(labels)
-    hit = (lab[1:, :] == FLOOR) & (lab[:-1, :] >= FIRST_WALL)
+    hit = (lab[1:, :] == region) & (lab[:-1, :] >= FIRST_WALL)
     has = hit.any(axis=0)
-    v = np.argmax(hit, axis=0) + 1  # first (topmost) boundary floor pixel per column
+    v = np.argmax(hit, axis=0) + 1  # first (topmost) boundary pixel per column
     u = np.arange(lab.shape[1])
     keep = has & (u >= border) & (u < lab.shape[1] - border)
     return np.stack([u[keep], v[keep] - 0.5], axis=-1).astype(np.float64)
