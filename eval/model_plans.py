@@ -3,7 +3,7 @@
     python eval/model_plans.py [--roots data/generated/synth] [--splits test train]
         [--limit 8] [--bench data/generated/bench/320x240]
         [--variant default --variant "no-ceiling-rescue:ceiling_rescue=false"]
-        [--out results/model_plans]
+        [--poses capture] [--out results/model_plans]
 
 The benchmark's 5 floors per preset are few for comparing back-end choices with a learned
 layout: a single room whose photos see almost no floor moves a preset's mean by several
@@ -13,8 +13,12 @@ benchmark floors that ``eval/tables.py`` cached) and runs the pipeline in-proces
 ``layout="model"`` with the capture's own depth and no doors (doors do not move rooms), once
 per variant. A variant is ``NAME`` or ``NAME:KEY=VALUE,KEY=VALUE`` with
 :class:`griha.pipeline.PlanOptions` fields (values parsed as Python literals, ``true`` /
-``false`` / ``none`` accepted). Writes ``<out>.csv`` (one row per capture and variant) and
-``<out>.md`` (mean, median and 90th percentile per preset and variant).
+``false`` / ``none`` accepted). ``--poses true`` replaces every photo's pose by the true pose
+that the capture's ``synth.json`` records: the error left is what the layout network alone
+costs (with ``floor=capture`` nothing is calibrated), the difference to ``--poses capture``
+what the pose drift adds after the back end's corrections. Writes ``<out>.csv`` (one row per
+capture and variant) and ``<out>.md`` (mean, median and 90th percentile per preset and
+variant).
 """
 
 from __future__ import annotations
@@ -84,6 +88,7 @@ def main(argv: list[str] | None = None) -> int:
     from griha.metrics.plan import score_plan
     from griha.pipeline import PlanOptions, make_plan
     from griha.runrecord import git_commit
+    from griha.synth.capture import with_true_poses
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--roots", type=Path, default=Path("data/generated/synth"))
@@ -95,6 +100,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--variant", action="append", default=None)
     ap.add_argument("--layout-weights", type=Path, default=None,
                     help="layout weights file (default: the bundled data/weights/layout.pt)")
+    ap.add_argument("--poses", choices=["capture", "true"], default="capture",
+                    help="the capture's (drifting) poses, or the true ones from synth.json")
     ap.add_argument("--out", type=Path, default=Path("results/model_plans"))
     args = ap.parse_args(argv)
     variants = [parse_variant(v) for v in (args.variant or
@@ -109,6 +116,8 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         for source, cap_dir in tqdm(caps, desc=preset):
             capture = read_capture(cap_dir, check_files=False)
+            if args.poses == "true":
+                capture = with_true_poses(capture)
             for name, opts in variants:
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
@@ -118,6 +127,7 @@ def main(argv: list[str] | None = None) -> int:
                                     if args.layout_weights else None)
                 s = score_plan(res.plan, capture.ground_truth)
                 rows.append({"preset": preset, "variant": name, "source": source,
+                             "poses": args.poses,
                              "capture": str(cap_dir), "area_mape": s.area_mape,
                              "aspect_mape": s.aspect_mape, "missing_rooms": len(s.missing)})
     args.out.parent.mkdir(parents=True, exist_ok=True)
@@ -132,8 +142,9 @@ def main(argv: list[str] | None = None) -> int:
         "  ",
         f"Commit: `{git_commit()}`; {time.time() - t0:.0f} s. Per capture: `make_plan(layout="
         "'model', depth='oracle', doors='none')` (layout weights "
-        f"`{args.layout_weights or 'data/weights/layout.pt'}`), area and aspect "
-        "MAPE by the contract's metric (`griha score`). Captures: splits "
+        f"`{args.layout_weights or 'data/weights/layout.pt'}`), "
+        + ("**true poses** (from `synth.json`), " if args.poses == "true" else "")
+        + "area and aspect MAPE by the contract's metric (`griha score`). Captures: splits "
         f"{', '.join(args.splits)} (at most {args.limit} each)"
         + (" and the cached benchmark floors" if args.bench else "") + ".",
         "",

@@ -30,19 +30,19 @@ import numpy as np
 from numpy.typing import NDArray
 
 from griha.geometry.boundary import FLOOR, floor_boundary_edges, floor_boundary_pixels
-from griha.geometry.corners import CornerEstimate, corner_from_boundary
-from griha.geometry.doors import (
-    DoorEstimate,
-    merge_doors,
-    place_door_ratio,
-    place_door_rays,
-)
 from griha.geometry.ceiling import (
     ceiling_lower_boundary,
     intersect_unit_ceiling,
     pair_by_azimuth,
     rescue_hidden_floor,
     room_ceiling_height,
+)
+from griha.geometry.corners import CornerEstimate, corner_from_boundary
+from griha.geometry.doors import (
+    DoorEstimate,
+    merge_doors,
+    place_door_ratio,
+    place_door_rays,
 )
 from griha.geometry.floorcal import FloorCalibration, calibrate_floors, scale_segments
 from griha.geometry.lines import Line
@@ -165,8 +165,10 @@ class PlanOptions:
             too few edges). None: ``"lines"`` for the floor-plane method with model layouts,
             ``"boundary"`` otherwise.
         wall_support: floor-plane: how the wall on each side of a room is chosen among its
-            photos' segments: ``"consensus"``, the offset that most photos agree on (within
-            15 cm + 3 % of the distance; see :func:`griha.geometry.walls.fit_room_rectangle`),
+            photos' segments, in the room fit and in the floor calibration's wall grouping
+            (see :func:`griha.geometry.floorcal.calibrate_floors`): ``"consensus"``, the
+            offset that most photos agree on (within 15 cm + 3 % of the distance; see
+            :func:`griha.geometry.walls.fit_room_rectangle`),
             robust to a learned boundary that puts one photo's wall far off; ``"points"``, the
             group of nearby offsets (single linkage) with the most boundary points. None:
             ``"consensus"`` for model layouts, ``"points"`` for oracle layouts (on the
@@ -387,8 +389,10 @@ def needs_depth(method: str, floor_y: float | None, floor: str = "capture") -> b
 
 
 def _predictor(kind: str, path: str | Path | None = None):
-    """The network wrapper for ``kind`` (depth, layout, doors), imported lazily, loaded from
-    ``path`` (None: the bundled weights)."""
+    """The network wrapper for ``kind`` (depth, layout, doors), imported lazily.
+
+    Loaded from ``path`` (None: the bundled weights).
+    """
     from griha.models import ModelUnavailableError
 
     module_name, cls_name = {
@@ -673,8 +677,10 @@ def _boundary_plan_points(o: FrameObservation, inputs: Inputs, max_points: int =
 
 
 def _point_sigma(xy: NDArray[np.float64], cam: NDArray[np.float64]) -> NDArray[np.float64]:
-    """(N,) metres: a floor-boundary point's noise across its wall, growing with the square of
-    its distance from the camera (a pixel's footprint on the floor)."""
+    """(N,) metres: a floor-boundary point's noise across its wall.
+
+    It grows with the square of its distance from the camera (a pixel's footprint on the floor).
+    """
     r = np.linalg.norm(xy - cam, axis=1)
     return 0.01 + 0.004 * r**2
 
@@ -887,7 +893,7 @@ def solve_rooms(
             offsets, floor_cals = calibrate_floors(
                 with_segs, heights, theta,
                 path=path_lengths(capture) if options.floor_trend else None,
-                max_std=options.floor_max_std,
+                max_std=options.floor_max_std, support=options.wall_support or "points",
                 **({"prior_tilt": 0.007, "prior_shift": 0.015} if options.floor_tilt else {}),
             )
             for r, sg in with_segs.items():

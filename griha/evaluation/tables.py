@@ -98,8 +98,11 @@ def _csv_comment(path: Path) -> str:
 
 
 def table1(results: Path) -> str | None:
-    """Depth: the bundled model and its synthetic-only first stage per synthetic preset and on
-    7-Scenes; the first stage fine-tuned on 7-Scenes alone, on 7-Scenes."""
+    """Table 1, depth: per synthetic preset and on 7-Scenes.
+
+    Rows: the bundled model, its synthetic-only first stage, and the first stage fine-tuned on
+    7-Scenes alone (on 7-Scenes).
+    """
     cols = ["delta1", "abs_rel", "rmse", "ssim", "psnr"]
     body = []
     for name, label, only_7scenes in (

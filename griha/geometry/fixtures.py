@@ -129,6 +129,7 @@ def write_fixture_capture(
         height_jitter: metres; true camera heights ``1.5 +- U(height_jitter)``.
         height_error: per room id, metres added to the written camera Y of all its photos (a
             vertical pose drift; the photos are rendered from the true heights).
+        pitch: radians, the corner photos' pitch (negative: looking down).
 
     Returns:
         ``out_dir``.

@@ -109,7 +109,7 @@ def scale_segments(
 
 
 def _rows(segments: list[WallSegment], scaled: list[WallSegment], heights: dict[str, float],
-          theta: float, bins: int = 1) -> list[tuple]:
+          theta: float, bins: int = 1, support: str = "points") -> list[tuple]:
     """Rows ``(wall, frame, o, a, weight, j_yaw, j_tilt_1, j_tilt_2)`` at delta 0.
 
     One row per bin of each photo's segment on each wall seen by two photos or more (``bins``
@@ -117,7 +117,7 @@ def _rows(segments: list[WallSegment], scaled: list[WallSegment], heights: dict[
     offset ``o``, the height ratio ``a`` and the offset's derivatives for the photo's yaw and
     tilt errors (radians).
     """
-    fit = fit_room_rectangle(scaled, theta)
+    fit = fit_room_rectangle(scaled, theta, support=support)
     src = {(s.frame, s.label): s for s in segments}
     rows = []
     for w, wall in enumerate(fit.walls):
@@ -177,6 +177,7 @@ def calibrate_floors(
     huber: float = 0.03,
     min_sigma: float = 0.005,
     rounds: int = 3,
+    support: str = "points",
 ) -> tuple[dict[str, float], dict[str, FloorCalibration]]:
     """Estimate per-photo floor offsets from the photos' disagreement about their rooms' walls.
 
@@ -206,6 +207,9 @@ def calibrate_floors(
         huber: metres, residual scale of the Huber weights.
         min_sigma: metres, smallest residual scale trusted (pose jitter).
         rounds: regroup-and-solve rounds.
+        support: how each side's wall is chosen among the segments when the walls are
+            grouped (``fit_room_rectangle``'s ``support``): use the rule of the final room
+            fit, ``"consensus"`` for learned layouts.
 
     Returns:
         ``(offsets, calibrations)``: per frame id the floor offset to apply (metres; frames of
@@ -226,7 +230,7 @@ def calibrate_floors(
             segs = rooms[room]
             try:
                 rr = _rows(segs, scale_segments(segs, heights, offsets), heights, theta,
-                           bins=tilt_bins if prior_tilt > 0 else 1)
+                           bins=tilt_bins if prior_tilt > 0 else 1, support=support)
             except RoomFitError as exc:
                 failed[room] = f"floor calibration skipped: {exc}"
                 continue

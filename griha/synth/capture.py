@@ -41,7 +41,8 @@ from griha.synth.presets import CLUTTER_LEVELS, Preset, get_preset
 from griha.synth.protocol import View, plan_room_views
 from griha.synth.render import render_view
 
-__all__ = ["SynthOptions", "synthesize_capture", "STREAMS", "MIN_DOOR_PIXELS_FRACTION"]
+__all__ = ["SynthOptions", "synthesize_capture", "with_true_poses", "STREAMS",
+           "MIN_DOOR_PIXELS_FRACTION"]
 
 #: Independent random streams, one per concern (a change in one leaves the others unchanged).
 STREAMS = {"floor": 1, "content": 2, "views": 3, "photo": 4, "pose": 5, "session": 6, "device": 7,
@@ -300,3 +301,34 @@ def _write_record(out: Path, options: SynthOptions, clutter: str, device: str,
     }
     (out / "synth.json").write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
 
+
+
+def with_true_poses(capture: Capture) -> Capture:
+    """The capture with each frame's pose replaced by the true pose its ``synth.json`` records.
+
+    For diagnostics: the plan error with true poses is what the layout (or depth) alone costs,
+    without the ARCore-like drift and jitter. The capture is not modified.
+
+    Raises:
+        CaptureError: ``synth.json`` is missing or unreadable, or lacks a frame's true pose
+            (the message names the file and the frame).
+    """
+    from dataclasses import replace
+
+    from griha.io import CaptureError
+
+    path = capture.root / "synth.json"
+    try:
+        record = json.loads(path.read_text(encoding="utf-8"))
+        true = {p["id"]: p for p in record["true_poses"]}
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise CaptureError(f"{path}: no readable 'true_poses' ({exc}); true poses exist only "
+                           "for captures rendered by griha synth") from exc
+    frames = []
+    for f in capture.frames:
+        p = true.get(f.id)
+        if p is None:
+            raise CaptureError(f"{path}: true_poses has no entry for frame {f.id!r}")
+        frames.append(replace(f, pose=Pose(tuple(map(float, p["translation"])),
+                                           tuple(map(float, p["rotation"])))))
+    return replace(capture, frames=frames)

@@ -38,3 +38,21 @@ def test_pooled_run_scores_every_capture_once_per_variant(tmp_path):
     assert all(0.0 <= float(r["area_mape"]) < 100.0 for r in rows)
     text = out.with_suffix(".md").read_text()
     assert "| offices | off | ceiling_rescue=False | 1 |" in text
+
+
+def test_true_poses_run_is_marked_and_needs_synth_json(tmp_path):
+    mp = _module()
+    cap = tmp_path / "roots" / "offices" / "test" / "offices-test-0000"
+    shutil.copytree(REPO_ROOT / "data" / "samples" / "offices", cap)
+    out = tmp_path / "out" / "plans"
+    args = ["--roots", str(tmp_path / "roots"), "--splits", "test", "--presets", "offices",
+            "--variant", "cap:floor=capture", "--poses", "true", "--out", str(out)]
+    assert mp.main(args) == 0
+    rows = list(csv.DictReader(open(out.with_suffix(".csv"))))
+    assert [r["poses"] for r in rows] == ["true"]
+    assert "**true poses**" in out.with_suffix(".md").read_text()
+    (cap / "synth.json").unlink()
+    from griha.io import CaptureError
+
+    with pytest.raises(CaptureError, match="synth.json"):
+        mp.main(args)

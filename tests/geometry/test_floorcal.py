@@ -105,3 +105,40 @@ def test_symmetric_protocol_has_no_evidence_and_keeps_the_floor(tmp_path):
     rep = result.rooms[0]
     assert not rep.floor.applied and rep.floor.offset == 0.0
     assert any("too little multi-view evidence" in w for w in result.warnings)
+
+
+def _stray_room(heights):
+    """Four photos of a 4 x 4 m room (walls y = 3, y = -1, x = +-2), cameras too high.
+
+    Photos c and d also see a desk edge at y = 2 with many points, the same in both (an edge
+    of furniture, not a wall, so it does not move with the camera heights).
+    """
+    cams = {"a": (0.0, 1.5), "b": (1.0, 1.2), "c": (0.5, 1.4), "d": (-0.5, 1.3)}
+    segs = []
+    for fid, (cy, h_true) in cams.items():
+        k = heights[fid] / h_true
+        cam = [0.0, cy]
+        if fid in "abc":
+            segs.append(_wall(fid, cy + (3.0 - cy) * k, cam))
+        if fid in "ad":
+            segs.append(_wall(fid, cy - (1.0 + cy) * k, cam))
+            segs[-1].label = 4
+        for x, lab in ((2.0, 5), (-2.0, 6)):
+            pts = np.stack([np.full(20, x * k), np.linspace(-0.8, 2.8, 20)], 1)
+            segs.append(segment_from_points(fid, lab, pts, np.array(cam)))
+        if fid in "cd":
+            desk = segment_from_points(fid, 7, np.stack([np.linspace(-0.5, 0.5, 50),
+                                                         np.full(50, 2.0)], 1), np.array(cam))
+            segs.append(desk)
+    return segs
+
+
+def test_consensus_support_keeps_a_desk_edge_out_of_the_calibration():
+    """With ``support="points"`` the desk edge (100 points from two photos) outweighs the top
+    wall (60 points from three photos) and pulls the offset; the consensus of photos does not."""
+    heights = {"a": 1.55, "b": 1.25, "c": 1.45, "d": 1.35}
+    segs = _stray_room(heights)
+    _, by_points = calibrate_floors({"r": segs}, heights, 0.0, support="points")
+    _, by_photos = calibrate_floors({"r": segs}, heights, 0.0, support="consensus")
+    assert by_photos["r"].applied and by_photos["r"].offset == pytest.approx(0.05, abs=1e-3)
+    assert abs(by_points["r"].offset - 0.05) > 0.005

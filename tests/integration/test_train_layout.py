@@ -78,3 +78,29 @@ def test_two_step_runs_are_deterministic(tmp_path, synth_root):
         m = _train_module().run(_cfg(tmp_path / str(k), synth_root, overrides))
         losses.append(m["train/loss"])
     assert losses[0] == losses[1]
+
+
+def test_export_of_a_run_stopped_before_its_own_export(tmp_path, synth_root):
+    """train/export_layout.py rebuilds the network from the run's config.yaml and writes the
+    checkpoint's weights in the bundled format; it never overwrites a file."""
+    overrides = TINY + ["trainer.max_steps=2", "trainer.max_epochs=1", "test=false",
+                        "export_weights=false"]
+    _train_module().run(_cfg(tmp_path, synth_root, overrides))
+    run = tmp_path / "run"
+    assert not (run / "weights" / "layout.pt").exists()
+    spec = importlib.util.spec_from_file_location("export_layout",
+                                                  REPO_ROOT / "train" / "export_layout.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    out = module.export_run(run, "last")
+    blob = torch.load(out, map_location="cpu", weights_only=False)
+    ckpt = torch.load(run / "checkpoints" / "last.ckpt", map_location="cpu", weights_only=False)
+    for k, v in blob["state_dict"].items():
+        assert v.dtype == torch.float16
+        assert torch.equal(v, ckpt["state_dict"][f"net.{k}"].to(torch.float16))
+    assert blob["input_size"] == [32, 48] and blob["meta"]["global_step"] == 2
+    from griha.models.layout_infer import LayoutPredictor
+
+    assert LayoutPredictor.from_weights(out).input_size == (32, 48)
+    with pytest.raises(SystemExit, match="exists"):
+        module.export_run(run, "last")

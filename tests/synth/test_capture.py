@@ -12,8 +12,9 @@ from shapely.geometry import Point, Polygon
 
 from griha.cli import main as griha_main
 from griha.geometry.camera import pixel_to_world, world_to_plan
-from griha.io import read_capture, read_plan
+from griha.io import CaptureError, read_capture, read_plan
 from griha.synth import PRESETS, PoseNoise, SynthOptions, synthesize_capture
+from griha.synth.capture import with_true_poses
 
 from .conftest import SMALL
 
@@ -133,6 +134,22 @@ def test_true_poses_recorded_and_noise_bounded(noisy_capture):
     assert np.all(err <= 0.02 * walked + np.deg2rad(1.6) * walked + 0.05)
     assert record["options"]["preset"] == "labs"
     assert record["options"]["preset_params"]["room_type"] == "lab"
+
+
+def test_with_true_poses_swaps_in_the_recorded_poses(noisy_capture, tmp_path):
+    cap = read_capture(noisy_capture)
+    true = {p["id"]: p for p in json.loads((noisy_capture / "synth.json").read_text())
+            ["true_poses"]}
+    exact = with_true_poses(cap)
+    assert [f.id for f in exact.frames] == [f.id for f in cap.frames]
+    for f, g in zip(cap.frames, exact.frames, strict=True):
+        assert g.pose.t == pytest.approx(true[f.id]["translation"])
+        assert g.image == f.image and g.room == f.room
+    assert not np.allclose(cap.frames[-1].pose.t, exact.frames[-1].pose.t)  # input kept
+    # a capture that griha synth did not render has no true poses: the error names the file
+    plain = read_capture(noisy_capture)
+    with pytest.raises(CaptureError, match="synth.json"):
+        with_true_poses(replace(plain, root=tmp_path))
 
 
 def test_l_shaped_rooms_are_exact(tmp_path):

@@ -1,0 +1,72 @@
+"""Export a layout run's checkpoint as fp16 weights, for runs stopped before their own export.
+
+    python train/export_layout.py RUN_DIR [--checkpoint best|last|PATH] [--out PATH]
+
+``RUN_DIR`` is a ``train/layout.py`` output folder (its ``config.yaml`` rebuilds the network;
+``checkpoints/best-*.ckpt`` or ``last.ckpt`` holds the weights). Writes
+``RUN_DIR/weights/layout.pt`` (the format of ``data/weights/layout.pt``) unless ``--out`` says
+otherwise, and refuses to overwrite an existing file.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def export_run(run_dir: Path, checkpoint: str = "best", out: Path | None = None) -> Path:
+    """Export ``run_dir``'s checkpoint; returns the weights file written.
+
+    Raises:
+        SystemExit: a missing config, checkpoint, or an existing output (the message names it).
+    """
+    import torch
+    from omegaconf import OmegaConf
+
+    from griha.models.layout_module import export_layout_weights
+    from griha.models.nets.layoutnet import LayoutNet
+    from griha.training import load_net_weights
+
+    cfg_path = run_dir / "config.yaml"
+    if not cfg_path.is_file():
+        raise SystemExit(f"{cfg_path}: no such file (not a train/layout.py output folder?)")
+    if checkpoint in ("best", "last"):
+        pattern = "best-*.ckpt" if checkpoint == "best" else "last.ckpt"
+        found = sorted((run_dir / "checkpoints").glob(pattern))
+        if not found:
+            raise SystemExit(f"{run_dir / 'checkpoints'}: no {pattern}")
+        ckpt = found[-1]
+    else:
+        ckpt = Path(checkpoint)
+        if not ckpt.is_file():
+            raise SystemExit(f"{ckpt}: no such checkpoint")
+    out = out or run_dir / "weights" / "layout.pt"
+    if out.exists():
+        raise SystemExit(f"{out} exists; remove it or pass another --out")
+    cfg = OmegaConf.load(cfg_path)
+    net_cfg = OmegaConf.to_container(cfg.model.net, resolve=True)
+    net_cfg.pop("_target_", None)
+    net = LayoutNet(**net_cfg)
+    load_net_weights(net, ckpt)
+    blob = torch.load(ckpt, map_location="cpu", weights_only=False)
+    return export_layout_weights(
+        net, net_cfg, {"input_size": list(cfg.data.input_size), "lines": bool(cfg.data.lines)},
+        out, task=cfg.get("task"), seed=int(cfg.seed), best_checkpoint=str(ckpt),
+        epoch=blob.get("epoch"), global_step=blob.get("global_step"),
+        use_room_type_head=bool(cfg.model.get("use_room_type_head", True)),
+    )  # fmt: skip
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("run_dir", type=Path)
+    ap.add_argument("--checkpoint", default="best", help="best, last or a .ckpt path")
+    ap.add_argument("--out", type=Path, default=None)
+    args = ap.parse_args(argv)
+    print(export_run(args.run_dir, args.checkpoint, args.out))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
