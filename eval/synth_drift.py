@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import json
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +19,7 @@ import numpy as np
 from griha.geometry.camera import quat_to_matrix
 from griha.io import read_capture
 from griha.runrecord import git_commit
+from griha.synth.capture import read_true_poses
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -27,9 +27,8 @@ REPO = Path(__file__).resolve().parents[1]
 def capture_drift(folder: Path) -> dict:
     """Drift figures of one capture (metres, percent of the path, degrees)."""
     cap = read_capture(folder, check_files=False)
-    record = json.loads((folder / "synth.json").read_text())
-    true = {p["id"]: p for p in record["true_poses"]}
-    path = float(sum(p["walked_m"] for p in record["true_poses"]))
+    true = read_true_poses(folder)
+    path = float(sum(p["walked_m"] for p in true.values()))
     errors = [float(np.linalg.norm(f.pose.t - np.asarray(true[f.id]["translation"])))
               for f in cap.frames]  # fmt: skip
     last = cap.frames[-1]

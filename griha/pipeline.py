@@ -893,7 +893,7 @@ def solve_rooms(
             offsets, floor_cals = calibrate_floors(
                 with_segs, heights, theta,
                 path=path_lengths(capture) if options.floor_trend else None,
-                max_std=options.floor_max_std, support=options.wall_support or "points",
+                max_std=options.floor_max_std, support=options.wall_support,
                 **({"prior_tilt": 0.007, "prior_shift": 0.015} if options.floor_tilt else {}),
             )
             for r, sg in with_segs.items():

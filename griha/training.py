@@ -43,8 +43,11 @@ def best_checkpoint(callbacks: Iterable[Any]) -> str:
                  if isinstance(c, ModelCheckpoint) and c.best_model_path), "")  # fmt: skip
 
 
-def load_net_weights(net: Any, path: str | Path) -> None:
-    """Load a Lightning checkpoint (``net.*`` keys) or an exported weights file into ``net``."""
+def load_net_weights(net: Any, path: str | Path) -> Any:
+    """Load a Lightning checkpoint (``net.*`` keys) or an exported weights file into ``net``.
+
+    Returns the loaded file's contents (a checkpoint's ``epoch``, ``global_step``, ...).
+    """
     import torch
 
     path = Path(path)
@@ -59,3 +62,4 @@ def load_net_weights(net: Any, path: str | Path) -> None:
         net.load_state_dict(state)
     except RuntimeError as exc:
         raise ValueError(f"init_weights: {path} does not fit this network ({exc})") from exc
+    return blob

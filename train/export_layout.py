@@ -21,11 +21,10 @@ def export_run(run_dir: Path, checkpoint: str = "best", out: Path | None = None)
     Raises:
         SystemExit: a missing config, checkpoint, or an existing output (the message names it).
     """
-    import torch
+    from hydra.utils import instantiate
     from omegaconf import OmegaConf
 
-    from griha.models.layout_module import export_layout_weights
-    from griha.models.nets.layoutnet import LayoutNet
+    from griha.models.layout_module import export_run_weights
     from griha.training import load_net_weights
 
     cfg_path = run_dir / "config.yaml"
@@ -45,17 +44,10 @@ def export_run(run_dir: Path, checkpoint: str = "best", out: Path | None = None)
     if out.exists():
         raise SystemExit(f"{out} exists; remove it or pass another --out")
     cfg = OmegaConf.load(cfg_path)
-    net_cfg = OmegaConf.to_container(cfg.model.net, resolve=True)
-    net_cfg.pop("_target_", None)
-    net = LayoutNet(**net_cfg)
-    load_net_weights(net, ckpt)
-    blob = torch.load(ckpt, map_location="cpu", weights_only=False)
-    return export_layout_weights(
-        net, net_cfg, {"input_size": list(cfg.data.input_size), "lines": bool(cfg.data.lines)},
-        out, task=cfg.get("task"), seed=int(cfg.seed), best_checkpoint=str(ckpt),
-        epoch=blob.get("epoch"), global_step=blob.get("global_step"),
-        use_room_type_head=bool(cfg.model.get("use_room_type_head", True)),
-    )  # fmt: skip
+    net = instantiate(cfg.model.net)
+    blob = load_net_weights(net, ckpt)
+    return export_run_weights(net, cfg, out, best_checkpoint=str(ckpt),
+                              epoch=blob.get("epoch"), global_step=blob.get("global_step"))
 
 
 def main(argv: list[str] | None = None) -> int:

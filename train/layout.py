@@ -12,7 +12,7 @@ from pathlib import Path
 
 import hydra
 import torch
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 
 
 def run(cfg: DictConfig) -> dict[str, float]:
@@ -20,7 +20,7 @@ def run(cfg: DictConfig) -> dict[str, float]:
     import lightning.pytorch as pl
     from hydra.utils import instantiate
 
-    from griha.models.layout_module import export_layout_weights
+    from griha.models.layout_module import export_run_weights
     from griha.runrecord import write_run_record
     from griha.training import best_checkpoint, instantiate_group, scalar_metrics
 
@@ -50,15 +50,8 @@ def run(cfg: DictConfig) -> dict[str, float]:
     metrics["global_step"] = float(trainer.global_step)
 
     if cfg.get("export_weights"):
-        net_cfg = OmegaConf.to_container(cfg.model.net, resolve=True)
-        net_cfg.pop("_target_", None)
-        export_layout_weights(
-            model.net, net_cfg,
-            {"input_size": list(cfg.data.input_size), "lines": bool(cfg.data.lines)},
-            out_dir / "weights" / "layout.pt",
-            task=cfg.get("task"), seed=int(cfg.seed), best_checkpoint=best, metrics=metrics,
-            use_room_type_head=bool(cfg.model.get("use_room_type_head", True)),
-        )  # fmt: skip
+        export_run_weights(model.net, cfg, out_dir / "weights" / "layout.pt",
+                           best_checkpoint=best, metrics=metrics)
     write_run_record(out_dir, cfg, seed=int(cfg.seed), task=cfg.get("task"), metrics=metrics,
                      best_checkpoint=best)  # fmt: skip
     return metrics

@@ -151,6 +151,23 @@ class LayoutModule(L.LightningModule):
         return {"optimizer": opt, "lr_scheduler": {"scheduler": self.scheduler_factory(opt)}}
 
 
+def export_run_weights(net: nn.Module, cfg: Any, path: str | Path, **meta: Any) -> Path:
+    """:func:`export_layout_weights` with its settings taken from a ``train_layout`` config.
+
+    ``model.net`` (the constructor arguments), ``data.input_size`` / ``lines``,
+    ``model.use_room_type_head``, ``task`` and ``seed``; ``meta`` adds to the metadata.
+    """
+    from omegaconf import OmegaConf
+
+    net_cfg = OmegaConf.to_container(cfg.model.net, resolve=True)
+    net_cfg.pop("_target_", None)
+    return export_layout_weights(
+        net, net_cfg, {"input_size": list(cfg.data.input_size), "lines": bool(cfg.data.lines)},
+        path, task=cfg.get("task"), seed=int(cfg.seed),
+        use_room_type_head=bool(cfg.model.get("use_room_type_head", True)), **meta,
+    )  # fmt: skip
+
+
 def export_layout_weights(
     net: nn.Module, net_config: dict, data_config: dict, path: str | Path, **meta: Any
 ) -> Path:

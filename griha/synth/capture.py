@@ -41,7 +41,7 @@ from griha.synth.presets import CLUTTER_LEVELS, Preset, get_preset
 from griha.synth.protocol import View, plan_room_views
 from griha.synth.render import render_view
 
-__all__ = ["SynthOptions", "synthesize_capture", "with_true_poses", "STREAMS",
+__all__ = ["SynthOptions", "synthesize_capture", "read_true_poses", "with_true_poses", "STREAMS",
            "MIN_DOOR_PIXELS_FRACTION"]
 
 #: Independent random streams, one per concern (a change in one leaves the others unchanged).
@@ -303,6 +303,24 @@ def _write_record(out: Path, options: SynthOptions, clutter: str, device: str,
 
 
 
+def read_true_poses(folder: str | Path) -> dict[str, dict]:
+    """Frame id -> ``{"translation", "rotation", "walked_m"}`` from ``folder/synth.json``.
+
+    Raises:
+        CaptureError: ``synth.json`` is missing or has no readable ``true_poses`` (the message
+            names the file).
+    """
+    from griha.io import CaptureError
+
+    path = Path(folder) / "synth.json"
+    try:
+        record = json.loads(path.read_text(encoding="utf-8"))
+        return {p["id"]: p for p in record["true_poses"]}
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise CaptureError(f"{path}: no readable 'true_poses' ({exc}); true poses exist only "
+                           "for captures rendered by griha synth") from exc
+
+
 def with_true_poses(capture: Capture) -> Capture:
     """The capture with each frame's pose replaced by the true pose its ``synth.json`` records.
 
@@ -317,18 +335,13 @@ def with_true_poses(capture: Capture) -> Capture:
 
     from griha.io import CaptureError
 
-    path = capture.root / "synth.json"
-    try:
-        record = json.loads(path.read_text(encoding="utf-8"))
-        true = {p["id"]: p for p in record["true_poses"]}
-    except (OSError, ValueError, KeyError, TypeError) as exc:
-        raise CaptureError(f"{path}: no readable 'true_poses' ({exc}); true poses exist only "
-                           "for captures rendered by griha synth") from exc
+    true = read_true_poses(capture.root)
     frames = []
     for f in capture.frames:
         p = true.get(f.id)
         if p is None:
-            raise CaptureError(f"{path}: true_poses has no entry for frame {f.id!r}")
+            raise CaptureError(f"{capture.root / 'synth.json'}: true_poses has no entry for "
+                               f"frame {f.id!r}")
         frames.append(replace(f, pose=Pose(tuple(map(float, p["translation"])),
                                            tuple(map(float, p["rotation"])))))
     return replace(capture, frames=frames)

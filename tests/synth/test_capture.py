@@ -147,9 +147,8 @@ def test_with_true_poses_swaps_in_the_recorded_poses(noisy_capture, tmp_path):
         assert g.image == f.image and g.room == f.room
     assert not np.allclose(cap.frames[-1].pose.t, exact.frames[-1].pose.t)  # input kept
     # a capture that griha synth did not render has no true poses: the error names the file
-    plain = read_capture(noisy_capture)
     with pytest.raises(CaptureError, match="synth.json"):
-        with_true_poses(replace(plain, root=tmp_path))
+        with_true_poses(replace(cap, root=tmp_path))
 
 
 def test_l_shaped_rooms_are_exact(tmp_path):
