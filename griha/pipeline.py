@@ -180,6 +180,10 @@ class PlanOptions:
             the wall, with the room's ceiling height measured from its photos' floor/ceiling
             pairs (see :mod:`griha.geometry.ceiling`). None: on for model layouts (true
             layouts have no hidden boundary).
+        upright: turn photos stored sideways or upside down (by their pose's gravity; a phone
+            held in portrait whose app stores the sensor's landscape image and pose) upright
+            before the networks and the boundary extraction see them (see
+            :mod:`griha.io.upright`); dumps are turned back.
         ceiling_tolerance: relative distance by which the ceiling must put a wall farther
             than the floor before a floor point is moved.
     """
@@ -208,6 +212,7 @@ class PlanOptions:
     wall_support: Literal["points", "consensus"] | None = None
     ceiling_rescue: bool | None = None
     ceiling_tolerance: float = 0.05
+    upright: bool = True
 
     def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
         """The options with method (and layout source) defaults filled in."""
@@ -357,6 +362,10 @@ class PlanResult:
         options: the resolved options.
         seconds: ``inputs_*`` (file reading / networks), ``geometry`` (stages 2-4, wall clock),
             ``geometry_cpu`` (the same, CPU time of this process), ``total``.
+        doors: the placed doors.
+        turns: frame id -> quarter turns counter-clockwise that made the photo upright
+            (``PlanOptions.upright``); ``inputs`` and ``observations`` are of the turned
+            photos.
     """
 
     plan: Plan
@@ -369,6 +378,7 @@ class PlanResult:
     options: PlanOptions
     seconds: dict[str, float]
     doors: list[DoorEstimate] = field(default_factory=list)
+    turns: dict[str, int] = field(default_factory=dict)
 
     @property
     def ms_per_room(self) -> float:
@@ -1056,6 +1066,12 @@ def make_plan(
     """
     t_start = time.perf_counter()
     opts = (options or PlanOptions()).resolved(method, layout)
+    turns: dict[str, int] = {}
+    if opts.upright:
+        from griha.io.upright import upright_capture
+
+        capture = upright_capture(capture)
+        turns = dict(getattr(capture, "turns", {}))
     inputs = load_inputs(capture, method=method, depth=depth, layout=layout, doors=doors,
                          options=opts, weights=weights)
     t_geo, cpu_geo = time.perf_counter(), time.process_time()
@@ -1091,5 +1107,8 @@ def make_plan(
                 extra={"method": method, "manhattan_deg": float(np.degrees(theta))})
     seconds = {**{f"inputs_{k}": v for k, v in inputs.seconds.items()}, "geometry": geometry,
                "geometry_cpu": geometry_cpu, "total": time.perf_counter() - t_start}
+    if turns:
+        all_warnings.append(f"{len(turns)} photo(s) stored sideways or upside down were turned "
+                            f"upright by their poses: {', '.join(sorted(turns))}")
     return PlanResult(plan, reports, all_warnings, obs, inputs, theta, method, opts, seconds,
-                      door_ests)
+                      door_ests, turns)

@@ -213,13 +213,24 @@ def write_outputs(result, capture, out_dir: Path, *, dump: bool = False) -> dict
     (out_dir / "report.json").write_text(json.dumps(rep, indent=1, default=float) + "\n")
     (out_dir / "report.md").write_text(format_report(rep))
     if dump:
+        from griha.geometry.upright import turn_box, turn_raster
+
         d = out_dir / "dump"
+        back = {fid: -k % 4 for fid, k in result.turns.items()}  # to the photos as stored
         for fid, lab in result.inputs.layouts.items():
-            write_layout_png(d / "layout" / f"{fid}.png", lab)
+            write_layout_png(d / "layout" / f"{fid}.png", turn_raster(lab, back.get(fid, 0)))
         for fid, dep in result.inputs.depths.items():
-            write_depth_png(d / "depth" / f"{fid}.png", dep)
+            write_depth_png(d / "depth" / f"{fid}.png", turn_raster(dep, back.get(fid, 0)))
+        doors = {}
+        for fid, dets in result.inputs.doors.items():
+            if back.get(fid):
+                K = capture.frame(fid).intrinsics  # the photo as stored
+                w, h = (K.height, K.width) if back[fid] % 2 else (K.width, K.height)
+                dets = [{**det, "box": list(turn_box(det["box"], w, h, back[fid]))}
+                        for det in dets]
+            doors[fid] = dets
         (d / "doors.json").parent.mkdir(parents=True, exist_ok=True)
-        (d / "doors.json").write_text(json.dumps(result.inputs.doors, indent=1) + "\n")
+        (d / "doors.json").write_text(json.dumps(doors, indent=1) + "\n")
         polys = {r.id: r.polygon for r in result.rooms}
         cam_by_id = {c[2]: c for c in cams}
         (d / "boundary").mkdir(parents=True, exist_ok=True)

@@ -1,0 +1,149 @@
+"""Quarter turns of sideways photos (griha.geometry.upright, griha.io.upright)."""
+
+import json
+import shutil
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from griha.geometry.camera import (
+    arcore_to_opencv,
+    opencv_to_pixel,
+    quat_from_yaw_pitch_roll,
+    world_to_camera,
+)
+from griha.geometry.fixtures import l_building, write_fixture_capture
+from griha.geometry.upright import (
+    turn_box,
+    turn_intrinsics,
+    turn_quaternion,
+    turn_raster,
+    upright_turns,
+)
+from griha.io import (
+    read_capture,
+    read_depth_png,
+    read_layout_png,
+    write_depth_png,
+    write_layout_png,
+)
+from griha.io.upright import UprightCapture, upright_capture
+from griha.pipeline import make_plan
+
+
+def _pixel(point, K, t, q):
+    cam = arcore_to_opencv(world_to_camera(np.asarray(point)[None], t, q))
+    uv, z = opencv_to_pixel(cam, K)
+    assert z[0] > 0
+    return uv[0]
+
+
+@pytest.mark.parametrize("turns", [1, 2, 3])
+def test_a_world_point_lands_on_the_turned_pixel(turns):
+    """Projecting through the turned camera gives the turned pixel: one turn maps
+    (u, v) -> (v, W - 1 - u)."""
+    W, H = 64, 48
+    t = np.array([0.3, 1.4, -0.2])
+    q = quat_from_yaw_pitch_roll(0.7, -0.2, 0.05)
+    K = np.array([[50.0, 0, 30.5], [0, 52.0, 22.0], [0, 0, 1]])
+    point = np.array([1.0, 0.9, -3.0])
+    uv = _pixel(point, K, t, q)
+    w, h, fx, fy, cx, cy = turn_intrinsics(W, H, 50.0, 52.0, 30.5, 22.0, turns)
+    K2 = np.array([[fx, 0, cx], [0, fy, cy], [0, 0, 1]])
+    uv2 = _pixel(point, K2, t, turn_quaternion(q, turns))
+    expected, size = uv, (W, H)
+    for _ in range(turns):
+        expected = np.array([expected[1], size[0] - 1 - expected[0]])
+        size = (size[1], size[0])
+    assert (w, h) == size
+    np.testing.assert_allclose(uv2, expected, atol=1e-9)
+
+
+def test_turn_raster_matches_the_pixel_map():
+    a = np.arange(12).reshape(3, 4)          # H=3, W=4
+    b = turn_raster(a, 1)
+    assert b.shape == (4, 3)
+    for v in range(3):
+        for u in range(4):
+            assert b[4 - 1 - u, v] == a[v, u]   # (u, v) -> (v, W - 1 - u)
+    np.testing.assert_array_equal(turn_raster(b, 3), a)
+
+
+def test_turns_undo_a_roll_and_boxes_turn_with_the_image():
+    q = quat_from_yaw_pitch_roll(1.1, -0.3, 0.0)
+    for k in range(4):
+        stored = turn_quaternion(q, -k % 4)       # the upright camera, turned back k times
+        assert upright_turns(stored) == k
+    assert upright_turns(quat_from_yaw_pitch_roll(0.0, -np.pi / 2, 0.0)) == 0  # looks down
+    box = (10.0, 20.0, 30.0, 60.0)
+    assert turn_box(box, 100, 80, 2) == (70.0, 20.0, 90.0, 60.0)
+    assert turn_box(turn_box(box, 100, 80, 1), 80, 100, 3) == pytest.approx(box)
+
+
+def _turn_capture_folder(src, dst, turns):
+    """Write ``src`` as a phone storing the sensor's image would: every photo turned
+    ``-turns`` (clockwise for 1), with poses and intrinsics to match."""
+    shutil.copytree(src, dst)
+    data = json.loads((src / "capture.json").read_text())
+    k0 = data["intrinsics"]
+    w, h, fx, fy, cx, cy = turn_intrinsics(k0["width"], k0["height"], k0["fx"], k0["fy"],
+                                           k0["cx"], k0["cy"], -turns % 4)
+    data["intrinsics"] = dict(width=w, height=h, fx=fx, fy=fy, cx=cx, cy=cy)
+    for f in data["frames"]:
+        f["pose"]["rotation"] = [float(v) for v in
+                                 turn_quaternion(f["pose"]["rotation"], -turns % 4)]
+        if f.get("doors"):
+            f["doors"] = [list(turn_box(b, k0["width"], k0["height"], -turns % 4))
+                          for b in f["doors"]]
+        im = np.asarray(Image.open(src / f["image"]))
+        Image.fromarray(turn_raster(im, -turns % 4)).save(dst / f["image"])
+        if f.get("layout"):
+            write_layout_png(dst / f["layout"],
+                             turn_raster(read_layout_png(src / f["layout"]), -turns % 4))
+        if f.get("depth"):
+            write_depth_png(dst / f["depth"],
+                            turn_raster(read_depth_png(src / f["depth"]), -turns % 4))
+    (dst / "capture.json").write_text(json.dumps(data))
+    return dst
+
+
+@pytest.mark.parametrize("turns", [1, 3])
+def test_sideways_capture_gives_the_upright_plan(tmp_path, turns):
+    src = write_fixture_capture(tmp_path / "cap", l_building(), width=160, height=120,
+                                focal=131.25, world_yaw=0.6, world_shift=(2.0, -1.0))
+    side = _turn_capture_folder(src, tmp_path / "side", turns)
+    cap = read_capture(side)
+    view = upright_capture(cap)
+    assert isinstance(view, UprightCapture) and set(view.turns.values()) == {turns}
+    f0 = view.frames[0]
+    assert view.load_layout(f0).shape == (120, 160)
+    np.testing.assert_array_equal(view.load_layout(f0), read_layout_png(src / f0.layout))
+    ref = make_plan(read_capture(src))
+    got = make_plan(cap)
+    assert sorted(got.turns.values()) == [turns] * len(cap.frames)
+    assert any("turned upright" in w for w in got.warnings)
+    for room in ref.plan.rooms:
+        np.testing.assert_allclose(got.plan.room(room.id).polygon, room.polygon, atol=1e-6)
+    for a, b in zip(got.plan.doors, ref.plan.doors, strict=True):
+        np.testing.assert_allclose(a.center, b.center, atol=1e-6)
+    upright = read_capture(src)
+    assert upright_capture(upright) is upright       # nothing to turn: the capture itself
+
+
+def test_dumps_of_a_sideways_capture_are_at_the_stored_orientation(tmp_path):
+    from griha.cli import main
+
+    src = write_fixture_capture(tmp_path / "cap", l_building(), width=160, height=120,
+                                focal=131.25)
+    side = _turn_capture_folder(src, tmp_path / "side", 1)
+    out = tmp_path / "out"
+    assert main(["plan", str(side), "--out", str(out), "--layout", "oracle", "--depth",
+                 "oracle", "--doors", "oracle", "--dump"]) == 0
+    cap = read_capture(side)
+    boxes = json.loads((out / "dump" / "doors.json").read_text())
+    for f in cap.frames:
+        np.testing.assert_array_equal(read_layout_png(out / "dump" / "layout" / f"{f.id}.png"),
+                                      read_layout_png(side / f.layout))
+        if f.doors:
+            np.testing.assert_allclose([b["box"] for b in boxes[f.id]], f.doors, atol=1e-9)
