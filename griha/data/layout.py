@@ -89,12 +89,22 @@ class Augment:
         rotate_deg: rotation uniform in ``[-rotate_deg, rotate_deg]`` (with a covering zoom).
         gamma: gamma uniform in ``[1 / gamma, gamma]``.
         jitter: brightness/contrast/per-channel gain spread.
+        crop: probability of a crop to another aspect ratio, stretched back to the input
+            size, as the predictor stretches any photo to it: a random window of the full
+            height and a width fraction uniform in ``crop_width`` (an upright portrait 3:4
+            photo of a 4:3 network input is 0.56), or of the full width and a height
+            fraction uniform in ``crop_height`` (16:9: 0.75), either with equal chance.
+        crop_width: (low, high) width fractions.
+        crop_height: (low, high) height fractions.
     """
 
     flip: float = 0.5
     rotate_deg: float = 5.0
     gamma: float = 1.5
     jitter: float = 0.2
+    crop: float = 0.0
+    crop_width: tuple[float, float] = (0.5, 0.9)
+    crop_height: tuple[float, float] = (0.7, 0.9)
 
     def __call__(
         self, image: NDArray[np.uint8], labels: NDArray[np.uint8], rng: np.random.Generator
@@ -105,6 +115,16 @@ class Augment:
         h, w = labels.shape
         if rng.random() < self.flip:
             image, labels = image[:, ::-1], labels[:, ::-1]
+        if self.crop > 0 and rng.random() < self.crop:
+            if rng.random() < 0.5:
+                cw, ch = max(2, int(round(w * rng.uniform(*self.crop_width)))), h
+            else:
+                cw, ch = w, max(2, int(round(h * rng.uniform(*self.crop_height))))
+            u0, v0 = int(rng.integers(0, w - cw + 1)), int(rng.integers(0, h - ch + 1))
+            image = cv2.resize(np.ascontiguousarray(image[v0:v0 + ch, u0:u0 + cw]), (w, h),
+                               interpolation=cv2.INTER_LINEAR)
+            labels = cv2.resize(np.ascontiguousarray(labels[v0:v0 + ch, u0:u0 + cw]), (w, h),
+                                interpolation=cv2.INTER_NEAREST)
         if self.rotate_deg > 0:
             angle = rng.uniform(-self.rotate_deg, self.rotate_deg)
             t = np.deg2rad(abs(angle))

@@ -127,3 +127,29 @@ def test_export_targets(tmp_path):
     assert (tmp_path / "targets" / "boundary" / "f000.png").is_file()
     with pytest.raises(ValueError, match="capture folder"):
         export_targets(cap, cap)
+
+
+def test_crop_augmentation_stretches_a_window_back_to_the_input_size():
+    from griha.data.layout import Augment
+
+    h, w = 12, 16
+    labels = np.zeros((h, w), np.uint8)
+    labels[:, :8] = 3                         # left wall | right wall at u = 8
+    labels[:, 8:] = 4
+    image = np.repeat(labels[..., None] * 40, 3, axis=2).astype(np.uint8)
+    aug = Augment(flip=0.0, rotate_deg=0.0, gamma=1.0, jitter=0.0, crop=1.0,
+                  crop_width=(0.5, 0.5), crop_height=(0.5, 0.5))
+    seen = set()
+    for seed in range(20):
+        img, lab = aug(image, labels, np.random.default_rng(seed))
+        assert img.shape == (h, w, 3) and lab.shape == (h, w)
+        assert set(np.unique(lab)) <= {3, 4}
+        cols = np.flatnonzero((lab == 4).all(0))
+        rows_kept = (lab == lab[:1]).all(1).all()
+        assert rows_kept                      # every row the same: only a crop and stretch
+        seen.add(int(cols[0]) if len(cols) else w)
+        # the image moves with the labels (linear interpolation blurs the edge column only)
+        assert np.mean(img[..., 0] == lab.astype(int) * 40) >= 0.85
+    assert len(seen) > 3                      # the window moves: the wall edge lands anywhere
+    off = Augment(flip=0.0, rotate_deg=0.0, gamma=1.0, jitter=0.0)
+    np.testing.assert_array_equal(off(image, labels, np.random.default_rng(0))[1], labels)

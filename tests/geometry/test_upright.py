@@ -1,15 +1,16 @@
 """Quarter turns of sideways photos (griha.geometry.upright, griha.io.upright)."""
 
 import json
-import shutil
 
 import numpy as np
 import pytest
-from PIL import Image
 
 from griha.geometry.camera import (
     arcore_to_opencv,
+    camera_to_world,
+    opencv_to_arcore,
     opencv_to_pixel,
+    pixel_to_opencv,
     quat_from_yaw_pitch_roll,
     world_to_camera,
 )
@@ -21,14 +22,9 @@ from griha.geometry.upright import (
     turn_raster,
     upright_turns,
 )
-from griha.io import (
-    read_capture,
-    read_depth_png,
-    read_layout_png,
-    write_depth_png,
-    write_layout_png,
-)
+from griha.io import read_capture, read_layout_png
 from griha.io.upright import UprightCapture, upright_capture
+from griha.io.variants import VARIANTS, write_variant
 from griha.pipeline import make_plan
 
 
@@ -81,38 +77,11 @@ def test_turns_undo_a_roll_and_boxes_turn_with_the_image():
     assert turn_box(turn_box(box, 100, 80, 1), 80, 100, 3) == pytest.approx(box)
 
 
-def _turn_capture_folder(src, dst, turns):
-    """Write ``src`` as a phone storing the sensor's image would: every photo turned
-    ``-turns`` (clockwise for 1), with poses and intrinsics to match."""
-    shutil.copytree(src, dst)
-    data = json.loads((src / "capture.json").read_text())
-    k0 = data["intrinsics"]
-    w, h, fx, fy, cx, cy = turn_intrinsics(k0["width"], k0["height"], k0["fx"], k0["fy"],
-                                           k0["cx"], k0["cy"], -turns % 4)
-    data["intrinsics"] = dict(width=w, height=h, fx=fx, fy=fy, cx=cx, cy=cy)
-    for f in data["frames"]:
-        f["pose"]["rotation"] = [float(v) for v in
-                                 turn_quaternion(f["pose"]["rotation"], -turns % 4)]
-        if f.get("doors"):
-            f["doors"] = [list(turn_box(b, k0["width"], k0["height"], -turns % 4))
-                          for b in f["doors"]]
-        im = np.asarray(Image.open(src / f["image"]))
-        Image.fromarray(turn_raster(im, -turns % 4)).save(dst / f["image"])
-        if f.get("layout"):
-            write_layout_png(dst / f["layout"],
-                             turn_raster(read_layout_png(src / f["layout"]), -turns % 4))
-        if f.get("depth"):
-            write_depth_png(dst / f["depth"],
-                            turn_raster(read_depth_png(src / f["depth"]), -turns % 4))
-    (dst / "capture.json").write_text(json.dumps(data))
-    return dst
-
-
-@pytest.mark.parametrize("turns", [1, 3])
-def test_sideways_capture_gives_the_upright_plan(tmp_path, turns):
+def test_sideways_capture_gives_the_upright_plan(tmp_path):
+    turns = 1  # stored turned clockwise: one counter-clockwise turn makes it upright
     src = write_fixture_capture(tmp_path / "cap", l_building(), width=160, height=120,
                                 focal=131.25, world_yaw=0.6, world_shift=(2.0, -1.0))
-    side = _turn_capture_folder(src, tmp_path / "side", turns)
+    side = write_variant(src, tmp_path / "side", "sideways")
     cap = read_capture(side)
     view = upright_capture(cap)
     assert isinstance(view, UprightCapture) and set(view.turns.values()) == {turns}
@@ -136,7 +105,7 @@ def test_dumps_of_a_sideways_capture_are_at_the_stored_orientation(tmp_path):
 
     src = write_fixture_capture(tmp_path / "cap", l_building(), width=160, height=120,
                                 focal=131.25)
-    side = _turn_capture_folder(src, tmp_path / "side", 1)
+    side = write_variant(src, tmp_path / "side", "sideways")
     out = tmp_path / "out"
     assert main(["plan", str(side), "--out", str(out), "--layout", "oracle", "--depth",
                  "oracle", "--doors", "oracle", "--dump"]) == 0
@@ -147,3 +116,42 @@ def test_dumps_of_a_sideways_capture_are_at_the_stored_orientation(tmp_path):
                                       read_layout_png(side / f.layout))
         if f.doors:
             np.testing.assert_allclose([b["box"] for b in boxes[f.id]], f.doors, atol=1e-9)
+
+
+@pytest.fixture(scope="module")
+def fixture_capture(tmp_path_factory):
+    return write_fixture_capture(tmp_path_factory.mktemp("v") / "cap", l_building(),
+                                 width=160, height=120, focal=131.25)
+
+
+@pytest.mark.parametrize("variant", VARIANTS)
+def test_variants_are_valid_and_see_the_world_where_the_source_does(fixture_capture, tmp_path,
+                                                                      variant):
+    out = write_variant(fixture_capture, tmp_path / variant, variant)
+    src, var = read_capture(fixture_capture), read_capture(out)
+    assert (out / "ground_truth.json").is_file()
+    assert (var.floor_y is None) == (variant == "no_floor_y")
+    f, g = src.frames[0], var.frames[0]
+    lab, lab2 = src.load_layout(f), var.load_layout(g)
+    assert lab2.shape == (g.intrinsics.height, g.intrinsics.width)
+    # a world point on the line of sight of the source's pixel (40, 70) appears in the
+    # variant at the pixel that the transform maps it to, with the same layout label
+    world = camera_to_world(opencv_to_arcore(pixel_to_opencv([[40.0, 70.0]], [3.0],
+                                                             f.intrinsics.K)), f.pose.t, f.pose.q)
+    uv = np.round(_pixel(world[0], g.intrinsics.K, g.pose.t, g.pose.q)).astype(int)
+    expect = {"sideways": (120 - 1 - 70, 40), "portrait": (40 - 35, 70), "wide": (40, 70 - 15),
+              "double": None}.get(variant, (40, 70))
+    if expect is not None:
+        assert tuple(uv) == expect
+        assert lab2[uv[1], uv[0]] == lab[70, 40]
+    assert var.frames[0].own_intrinsics == (variant == "frame_intrinsics")
+    with pytest.raises(FileExistsError):
+        write_variant(fixture_capture, out, variant)
+
+
+def test_double_resolution_gives_the_same_oracle_plan(fixture_capture, tmp_path):
+    out = write_variant(fixture_capture, tmp_path / "double", "double")
+    ref = make_plan(read_capture(fixture_capture))
+    got = make_plan(read_capture(out))
+    for room in ref.plan.rooms:
+        np.testing.assert_allclose(got.plan.room(room.id).polygon, room.polygon, atol=0.02)

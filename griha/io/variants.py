@@ -1,0 +1,157 @@
+"""Contract-format variants of a capture, as other phones and capture apps would write it.
+
+The pipeline is judged on captures it never saw, written by other means. These writers turn
+one capture folder into another that is equally valid under ``shared/capture-format.md`` but
+stored differently, so that ``eval/capture_variants.py`` can measure what each difference
+costs:
+
+- ``sideways``: each photo as the sensor stores it when the phone is held in portrait (the
+  image turned a quarter clockwise, the pose rolled to match, see
+  :mod:`griha.geometry.upright`);
+- ``portrait``: an upright 3:4 photo (the centre of the width kept, a narrower horizontal
+  field of view);
+- ``wide``: an upright 16:9 photo (the centre of the height kept);
+- ``double``: twice the resolution (bicubic), intrinsics scaled;
+- ``no_floor_y``: ``floor_y`` unknown (no ARCore plane);
+- ``frame_intrinsics``: the intrinsics written per frame instead of once.
+
+Photos, depth and layout maps are transformed alike (depth and layout by nearest
+neighbour), door boxes are turned, cropped (boxes left with no width dropped) or scaled. The
+source folder is only read; ``ground_truth.json`` is copied.
+"""
+
+from __future__ import annotations
+
+import shutil
+from collections.abc import Callable
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from griha.geometry.upright import turn_box, turn_intrinsics, turn_quaternion, turn_raster
+from griha.io.capture import (
+    Capture,
+    Frame,
+    Intrinsics,
+    Pose,
+    read_capture,
+    read_depth_png,
+    read_layout_png,
+    write_capture,
+    write_depth_png,
+    write_layout_png,
+)
+
+__all__ = ["VARIANTS", "write_variant"]
+
+VARIANTS = ("sideways", "portrait", "wide", "double", "no_floor_y", "frame_intrinsics")
+
+Raster = Callable[[NDArray, bool], NDArray]  # (array, is_label_or_depth) -> array
+
+
+def _crop(K: Intrinsics, width: int, height: int):
+    """A centred crop to ``width`` x ``height``: new intrinsics, raster and box maps."""
+    left, top = (K.width - width) // 2, (K.height - height) // 2
+    K2 = Intrinsics(width, height, K.fx, K.fy, K.cx - left, K.cy - top)
+
+    def raster(a: NDArray, nearest: bool) -> NDArray:
+        return np.ascontiguousarray(a[top:top + height, left:left + width])
+
+    def box(b):
+        u0, v0 = max(0.0, b[0] - left), max(0.0, b[1] - top)
+        u1, v1 = min(float(width), b[2] - left), min(float(height), b[3] - top)
+        return (u0, v0, u1, v1) if u1 > u0 and v1 > v0 else None
+
+    return K2, raster, box
+
+
+def _scale(K: Intrinsics, s: int):
+    import cv2
+
+    K2 = K.scaled(K.width * s, K.height * s)
+
+    def raster(a: NDArray, nearest: bool) -> NDArray:
+        mode = cv2.INTER_NEAREST if nearest else cv2.INTER_CUBIC
+        return cv2.resize(a, (K2.width, K2.height), interpolation=mode)
+
+    return K2, raster, lambda b: tuple(float(v) * s for v in b)
+
+
+def _sideways(K: Intrinsics):
+    k = 3  # three counter-clockwise quarter turns: one clockwise
+    K2 = Intrinsics(*turn_intrinsics(K.width, K.height, K.fx, K.fy, K.cx, K.cy, k))
+    return (K2, lambda a, nearest: turn_raster(a, k),
+            lambda b: turn_box(b, K.width, K.height, k), k)
+
+
+def write_variant(src: str | Path, dst: str | Path, variant: str) -> Path:
+    """Write ``variant`` (one of :data:`VARIANTS`) of the capture ``src`` into ``dst``.
+
+    Args:
+        src: a capture folder (read only).
+        dst: a new folder (must not exist).
+        variant: which storage difference.
+
+    Returns:
+        ``dst``.
+
+    Raises:
+        ValueError: unknown variant.
+        FileExistsError: ``dst`` exists.
+    """
+    if variant not in VARIANTS:
+        raise ValueError(f"variant: expected one of {VARIANTS}, got {variant!r}")
+    src, dst = Path(src), Path(dst)
+    if dst.exists():
+        raise FileExistsError(f"{dst}: exists; variants are written into new folders")
+    cap = read_capture(src)
+    dst.mkdir(parents=True)
+    if cap.ground_truth_path is not None:
+        shutil.copy(cap.ground_truth_path, dst / cap.ground_truth_path.name)
+    frames, K0 = [], cap.intrinsics
+    out_k = {}
+    for f in cap.frames:
+        K, turns = f.intrinsics, 0
+        if variant == "sideways":
+            K2, raster, box, turns = _sideways(K)
+        elif variant == "portrait":
+            K2, raster, box = _crop(K, min(K.width, int(round(K.height * 3 / 4))), K.height)
+        elif variant == "wide":
+            K2, raster, box = _crop(K, K.width, min(K.height, int(round(K.width * 9 / 16))))
+        elif variant == "double":
+            K2, raster, box = _scale(K, 2)
+        else:
+            K2, raster, box = K, (lambda a, nearest: a), (lambda b: tuple(b))
+        out_k[f.id] = K2
+        _write_rasters(cap, f, dst, raster)
+        doors = None if f.doors is None else tuple(
+            b2 for b2 in (box(b) for b in f.doors) if b2 is not None)
+        pose = f.pose if not turns else Pose(f.pose.translation, tuple(
+            float(v) for v in turn_quaternion(f.pose.q, turns)))
+        frames.append(replace(f, intrinsics=K2, pose=pose, doors=doors,
+                              own_intrinsics=f.own_intrinsics or variant == "frame_intrinsics"))
+    first = out_k[cap.frames[0].id] if frames else K0
+    new = Capture(root=dst, intrinsics=first if variant != "frame_intrinsics" else K0,
+                  frames=frames, floor_y=None if variant == "no_floor_y" else cap.floor_y,
+                  device_model=cap.device_model, extra=dict(cap.extra))
+    write_capture(new, dst)
+    return dst
+
+
+def _write_rasters(cap: Capture, f: Frame, dst: Path, raster: Raster) -> None:
+    from PIL import Image
+
+    def target(rel: str) -> Path:
+        p = dst / rel
+        p.parent.mkdir(parents=True, exist_ok=True)
+        return p
+
+    img = raster(cap.load_image(f), False)
+    Image.fromarray(img).save(target(f.image), **({"quality": 95} if f.image.lower().endswith(
+        (".jpg", ".jpeg")) else {}))
+    if f.depth is not None:
+        write_depth_png(target(f.depth), raster(read_depth_png(cap.path(f.depth)), True))
+    if f.layout is not None:
+        write_layout_png(target(f.layout), raster(read_layout_png(cap.path(f.layout)), True))
