@@ -137,6 +137,12 @@ class PlanOptions:
             :mod:`griha.geometry.floorcal`); ``"capture"`` uses ``floor_y`` as it is;
             ``"depth"`` re-estimates the floor per room from the depth of floor pixels (needs
             depth). Without ``floor_y`` the floor always comes from depth, per room.
+        estimated_floor_std: ``"calibrate"`` without ``floor_y`` and with model depth: the
+            floor estimated from the network's depth (per room) is self-calibrated too, with
+            this prior standard deviation of its offset (metres; half of it for a room's
+            departure from the trend, and offsets up to twice it allowed): the network's depth
+            scale is uncertain by several percent of the camera height. With sensor (oracle)
+            depth the estimate is kept as it is.
         floor_max_std: ``"calibrate"``: metres; a room whose own floor offset has a larger
             standard error is reported (with ``floor_trend`` it follows the other rooms' trend,
             without it keeps the capture's floor).
@@ -203,6 +209,7 @@ class PlanOptions:
     door_photo_score: float = 0.05
     floor: Literal["calibrate", "capture", "depth"] = "calibrate"
     floor_max_std: float = 0.04
+    estimated_floor_std: float = 0.3
     floor_trend: bool = True
     floor_tilt: bool = False
     yaw_correction: Literal["photo", "room", "none"] = "room"
@@ -868,6 +875,7 @@ def _room_segments(
 def solve_rooms(
     capture: Capture, obs: dict[str, FrameObservation], method: Method, options: PlanOptions,
     *, calibrate_floor: bool | None = None, theta: float | None = None,
+    floor_prior: float | None = None,
 ) -> tuple[list[RoomReport], float, list[str]]:
     """Stage 3: room polygons, then the global steps.
 
@@ -878,7 +886,10 @@ def solve_rooms(
         options: resolved options.
         calibrate_floor: floor-plane: self-calibrate each room's floor height (see
             :mod:`griha.geometry.floorcal`). None: when ``options.floor == "calibrate"``
-            (:func:`make_plan` passes False when the floor came from depth).
+            (:func:`make_plan` passes False when the floor came from sensor depth).
+        floor_prior: metres; the calibration's prior standard deviation of a floor offset
+            (None: :func:`griha.geometry.floorcal.calibrate_floors`' own, for a capture's
+            ``floor_y``; ``options.estimated_floor_std`` for a floor from model depth).
         theta: the building's Manhattan angle (radians) when known beforehand (see
             :func:`line_manhattan_angle`); None: from the observations.
 
@@ -905,6 +916,8 @@ def solve_rooms(
                 path=path_lengths(capture) if options.floor_trend else None,
                 max_std=options.floor_max_std, support=options.wall_support,
                 **({"prior_tilt": 0.007, "prior_shift": 0.015} if options.floor_tilt else {}),
+                **({"prior_offset": floor_prior, "prior_room": floor_prior / 2,
+                    "max_offset": 2 * floor_prior} if floor_prior is not None else {}),
             )
             for r, sg in with_segs.items():
                 room_segs[r] = scale_segments(sg, heights, offsets)
@@ -1085,9 +1098,14 @@ def make_plan(
                                 "angle comes from the wall-floor boundaries")
     with threadpool_limits(1):  # threads cost far more than they save on a few hundred points
         obs = observe_frames(capture, inputs, method, opts, theta=theta0)
+    # A floor estimated from the network's depth is as uncertain as its scale: calibrate it
+    # with a wide prior; one from sensor depth is kept.
+    from_model_depth = inputs.floor_y_source != "capture" and depth == "model"
     reports, theta, warnings = solve_rooms(
         capture, obs, method, opts, theta=theta0,
-        calibrate_floor=opts.floor == "calibrate" and inputs.floor_y_source == "capture")
+        calibrate_floor=opts.floor == "calibrate"
+        and (inputs.floor_y_source == "capture" or from_model_depth),
+        floor_prior=opts.estimated_floor_std if from_model_depth else None)
     warnings = pre_warnings + warnings
     door_ests = (place_doors(capture, inputs, reports, method, obs, theta,
                              register=opts.register_doors) if doors != "none" else [])

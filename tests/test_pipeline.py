@@ -259,3 +259,35 @@ def test_ceiling_out_of_view_is_a_warning_not_a_correction(square):
                                                               ceiling_rescue=True))
     assert any("to measure the ceiling height" in w for w in res.warnings)
     assert res.plan.room("room").area == pytest.approx(12.0, rel=0.005)
+
+
+def test_floor_from_mis_scaled_model_depth_is_self_calibrated(tmp_path, monkeypatch):
+    """Without floor_y, a depth network 8 % too far puts every camera 8 % too high; the
+    photos then disagree about the walls, and the floor calibration (with the wide prior of
+    an estimated floor) takes most of it out."""
+    import griha.pipeline as pipeline
+
+    root = write_fixture_capture(tmp_path / "cap", square_room(), **SMALL, known_floor=False,
+                                 stand_jitter=0.4, seed=3)
+    capture = read_capture(root)
+
+    class FarDepth:  # the oracle depth, scaled: a network whose scale is off
+        def predict(self, images):
+            assert len(images) == len(capture.frames)  # every photo has an oracle layout
+            return [1.08 * capture.load_depth(f) for f in capture.frames]
+
+    real = pipeline._predictor
+
+    def fake(kind, path=None):
+        if kind == "depth":
+            return FarDepth()
+        return real(kind, path)
+
+    monkeypatch.setattr(pipeline, "_predictor", fake)
+    kept = make_plan(capture, depth="model", options=PlanOptions(floor="capture"))
+    calibrated = make_plan(capture, depth="model")
+    gt = read_plan(root / "ground_truth.json")
+    err_kept = score_plan(kept.plan, gt).area_mape
+    err_cal = score_plan(calibrated.plan, gt).area_mape
+    assert err_kept > 10            # (1.08)^2: 17 % too large
+    assert err_cal < 2.0, (err_kept, err_cal)  # measured: 20.0 % -> 0.09 %
