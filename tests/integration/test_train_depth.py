@@ -99,7 +99,8 @@ def test_one_step_run_writes_record_logs_checkpoint_and_weights(tmp_path, data_r
 @pytest.mark.parametrize("exp", [None, *EXPERIMENTS])
 def test_every_experiment_fast_dev_run(tmp_path, data_roots, exp):
     extra = []
-    if exp in ("depth_finetune_7scenes", "depth_mixed_cpu"):  # they start from weights
+    if exp in ("depth_finetune_7scenes", "depth_mixed_cpu", "depth_mixed_cpu_ema"):
+        # they start from weights
         extra += [f"model.init_weights={_tiny_weights(tmp_path / 'init.pt')}"]
     cfg = _cfg(tmp_path, data_roots, [
         *([f"+exp={exp}"] if exp else []), "trainer.fast_dev_run=true", "logger=none",
@@ -165,3 +166,23 @@ def test_mixed_data_repeats_the_real_frames_next_to_the_synthetic_ones(tmp_path,
     assert len(dm.train_set) == len(synth) + 4 * 3
     assert [type(d).__name__ for d in dm.val_set.datasets] == ["CaptureDepthDataset",
                                                               "RGBDFolderDataset"]
+
+
+def test_weight_average_run_exports_the_averaged_weights(tmp_path, data_roots):
+    """callbacks=ema (depth_mixed_cpu_ema): two steps, then the exported weights are the
+    average of the start and the steps (decay 0.998: nearly the start), not the last step."""
+    init = tmp_path / "init.pt"
+    _tiny_weights(init)
+    cfg = _cfg(tmp_path, data_roots, [
+        "+exp=depth_mixed_cpu_ema", f"model.init_weights={init}", "trainer.max_epochs=1",
+        "trainer.limit_train_batches=2", "trainer.limit_val_batches=1",
+        "trainer.limit_test_batches=1", "model.optimizer.lr=1e-2", "~callbacks.lr_monitor",
+        "logger=none", *TINY])
+    _train_module().run(cfg)
+    start = torch.load(init, weights_only=False)["state_dict"]
+    out = torch.load(tmp_path / "run" / "weights" / "depth.pt", weights_only=False)
+    last = torch.load(tmp_path / "run" / "checkpoints" / "last.ckpt", weights_only=False)
+    key = next(k for k in start if k.endswith("weight") and start[k].ndim == 4)
+    exported = out["state_dict"][key].float()
+    current = last["current_model_state"]["net." + key].float()
+    assert (exported - start[key].float()).abs().max() < (current - start[key].float()).abs().max()
