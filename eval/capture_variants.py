@@ -41,6 +41,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--split", default="test")
     ap.add_argument("--limit", type=int, default=2, help="captures per preset")
     ap.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=VARIANTS)
+    ap.add_argument("--layout-weights", type=Path, default=None,
+                    help="layout weights for the model rows (default: the bundled ones)")
     ap.add_argument("--out", type=Path, default=Path("results/capture_variants"))
     args = ap.parse_args(argv)
     t0 = time.time()
@@ -63,7 +65,8 @@ def main(argv: list[str] | None = None) -> int:
             for name, src in inputs.items():
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
-                    res = make_plan(cap, **src)
+                    res = make_plan(cap, **src, weights={"layout": args.layout_weights}
+                                    if args.layout_weights and name == "model" else None)
                 s = score_plan(res.plan, cap.ground_truth)
                 rows.append({"preset": preset, "capture": cap_dir.name, "variant": variant,
                              "inputs": name, "width": cap.intrinsics.width,
@@ -83,7 +86,7 @@ def main(argv: list[str] | None = None) -> int:
         f"Commit: `{git_commit()}`; {time.time() - t0:.0f} s. Captures: the first "
         f"{args.limit} of `{args.roots}/<preset>/{args.split}` per preset "
         f"({', '.join(args.presets)}), each rewritten by `griha.io.variants`. `model`: "
-        "`make_plan` with the bundled networks (layout, doors; depth only where `floor_y` is "
+        f"`make_plan` with the {'layout weights ' + str(args.layout_weights) + ' and the ' if args.layout_weights else ''}bundled networks (layout, doors; depth only where `floor_y` is "
         "unknown); `oracle`: the capture's layout and depth files (turned or cropped with the "
         "photos). Mean over captures of the contract's area and aspect MAPE (%).",
         "",

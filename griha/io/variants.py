@@ -16,8 +16,11 @@ costs:
 - ``frame_intrinsics``: the intrinsics written per frame instead of once.
 
 Photos, depth and layout maps are transformed alike (depth and layout by nearest
-neighbour), door boxes are turned, cropped (boxes left with no width dropped) or scaled. The
-source folder is only read; ``ground_truth.json`` is copied.
+neighbour), door boxes are turned, cropped (boxes left with no width dropped) or scaled.
+Photos are written as PNG (lossless, ``images/<name>.png``), so that a variant differs from
+its source only by what it is meant to change: re-encoding the JPEG photos alone moved the
+mean area error of the same 6 captures by 1.8 points. The source folder is only read;
+``ground_truth.json`` is copied.
 """
 
 from __future__ import annotations
@@ -130,7 +133,7 @@ def write_variant(src: str | Path, dst: str | Path, variant: str) -> Path:
             b2 for b2 in (box(b) for b in f.doors) if b2 is not None)
         pose = f.pose if not turns else Pose(f.pose.translation, tuple(
             float(v) for v in turn_quaternion(f.pose.q, turns)))
-        frames.append(replace(f, intrinsics=K2, pose=pose, doors=doors,
+        frames.append(replace(f, image=_png_name(f.image), intrinsics=K2, pose=pose, doors=doors,
                               own_intrinsics=f.own_intrinsics or variant == "frame_intrinsics"))
     first = out_k[cap.frames[0].id] if frames else K0
     new = Capture(root=dst, intrinsics=first if variant != "frame_intrinsics" else K0,
@@ -138,6 +141,10 @@ def write_variant(src: str | Path, dst: str | Path, variant: str) -> Path:
                   device_model=cap.device_model, extra=dict(cap.extra))
     write_capture(new, dst)
     return dst
+
+
+def _png_name(relative: str) -> str:
+    return str(Path(relative).with_suffix(".png"))
 
 
 def _write_rasters(cap: Capture, f: Frame, dst: Path, raster: Raster) -> None:
@@ -148,9 +155,7 @@ def _write_rasters(cap: Capture, f: Frame, dst: Path, raster: Raster) -> None:
         p.parent.mkdir(parents=True, exist_ok=True)
         return p
 
-    img = raster(cap.load_image(f), False)
-    Image.fromarray(img).save(target(f.image), **({"quality": 95} if f.image.lower().endswith(
-        (".jpg", ".jpeg")) else {}))
+    Image.fromarray(raster(cap.load_image(f), False)).save(target(_png_name(f.image)))
     if f.depth is not None:
         write_depth_png(target(f.depth), raster(read_depth_png(cap.path(f.depth)), True))
     if f.layout is not None:
