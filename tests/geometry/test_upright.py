@@ -155,3 +155,29 @@ def test_double_resolution_gives_the_same_oracle_plan(fixture_capture, tmp_path)
     got = make_plan(read_capture(out))
     for room in ref.plan.rooms:
         np.testing.assert_allclose(got.plan.room(room.id).polygon, room.polygon, atol=0.02)
+
+
+def test_a_capture_mixing_upright_and_sideways_photos(tmp_path):
+    """Every other photo stored sideways (its own intrinsics): each is turned on its own."""
+    import shutil
+
+    src = write_fixture_capture(tmp_path / "cap", l_building(), width=160, height=120,
+                                focal=131.25, world_yaw=0.3)
+    mixed = write_variant(src, tmp_path / "mixed", "sideways")
+    data = json.loads((mixed / "capture.json").read_text())
+    orig = json.loads((src / "capture.json").read_text())
+    for i, (f, g) in enumerate(zip(data["frames"], orig["frames"], strict=True)):
+        f["intrinsics"] = dict(data["intrinsics"])
+        if i % 2 == 0:  # this one as the source stored it, upright
+            f.update(image=g["image"], pose=g["pose"], intrinsics=dict(orig["intrinsics"]),
+                     doors=g.get("doors"))
+            shutil.copy(src / g["image"], mixed / g["image"])
+            shutil.copy(src / g["layout"], mixed / g["layout"])
+            shutil.copy(src / g["depth"], mixed / g["depth"])
+    (mixed / "capture.json").write_text(json.dumps(data))
+    cap = read_capture(mixed)
+    got = make_plan(cap)
+    assert sorted(got.turns) == [f.id for i, f in enumerate(cap.frames) if i % 2]
+    ref = make_plan(read_capture(src))
+    for room in ref.plan.rooms:
+        np.testing.assert_allclose(got.plan.room(room.id).polygon, room.polygon, atol=1e-6)
