@@ -79,6 +79,7 @@ def main(argv: list[str] | None = None) -> int:
         w.writeheader()
         w.writerows(rows)
     variants = ["as_stored", *args.variants]
+    which = f"layout weights {args.layout_weights} and the " if args.layout_weights else ""
     lines = [
         "# Plan error on contract-format variants of the same captures",
         "",
@@ -86,7 +87,7 @@ def main(argv: list[str] | None = None) -> int:
         f"Commit: `{git_commit()}`; {time.time() - t0:.0f} s. Captures: the first "
         f"{args.limit} of `{args.roots}/<preset>/{args.split}` per preset "
         f"({', '.join(args.presets)}), each rewritten by `griha.io.variants`. `model`: "
-        f"`make_plan` with the {'layout weights ' + str(args.layout_weights) + ' and the ' if args.layout_weights else ''}bundled networks (layout, doors; depth only where `floor_y` is "
+        f"`make_plan` with the {which}bundled networks (layout, doors; depth only where `floor_y` is "
         "unknown); `oracle`: the capture's layout and depth files (turned or cropped with the "
         "photos). Mean over captures of the contract's area and aspect MAPE (%).",
         "",
