@@ -87,8 +87,8 @@ def main(argv: list[str] | None = None) -> int:
         f"Commit: `{git_commit()}`; {time.time() - t0:.0f} s. Captures: the first "
         f"{args.limit} of `{args.roots}/<preset>/{args.split}` per preset "
         f"({', '.join(args.presets)}), each rewritten by `griha.io.variants`. `model`: "
-        f"`make_plan` with the {which}bundled networks (layout, doors; depth only where `floor_y` is "
-        "unknown); `oracle`: the capture's layout and depth files (turned or cropped with the "
+        f"`make_plan` with the {which}bundled networks (layout, doors; depth only where "
+        "`floor_y` is unknown); `oracle`: the capture's layout and depth files (turned or cropped with the "
         "photos). Mean over captures of the contract's area and aspect MAPE (%).",
         "",
         "| variant | image size | inputs | captures | area MAPE % | aspect MAPE % | "
