@@ -88,8 +88,8 @@ def main(argv: list[str] | None = None) -> int:
         f"{args.limit} of `{args.roots}/<preset>/{args.split}` per preset "
         f"({', '.join(args.presets)}), each rewritten by `griha.io.variants`. `model`: "
         f"`make_plan` with the {which}bundled networks (layout, doors; depth only where "
-        "`floor_y` is unknown); `oracle`: the capture's layout and depth files (turned or cropped with the "
-        "photos). Mean over captures of the contract's area and aspect MAPE (%).",
+        "`floor_y` is unknown); `oracle`: the capture's layout and depth files (turned or "
+        "cropped with the photos). Mean over captures of the contract's area and aspect MAPE (%).",
         "",
         "| variant | image size | inputs | captures | area MAPE % | aspect MAPE % | "
         "missing rooms |",
