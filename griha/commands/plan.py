@@ -67,6 +67,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--ceiling-rescue", action=argparse.BooleanOptionalAction, default=None,
                    help="floorplane: move wall-floor boundary hidden by furniture out to the "
                         "wall the wall-ceiling boundary shows (default: on for model layouts)")
+    g.add_argument("--upright", action=argparse.BooleanOptionalAction, default=True,
+                   help="turn photos stored sideways or upside down upright by their poses' "
+                        "gravity before anything looks at them (default: on)")
 
 
 # ----------------------------------------------------------------------------- outputs
@@ -283,7 +286,7 @@ def _options(args: argparse.Namespace):
     return PlanOptions(local=args.local, global_=args.global_, boundary=args.boundary,
                        shared_walls=args.shared_walls, floor=args.floor,
                        manhattan=args.manhattan, wall_support=args.wall_support,
-                       ceiling_rescue=args.ceiling_rescue)
+                       ceiling_rescue=args.ceiling_rescue, upright=args.upright)
 
 
 def plan_one(capture_dir: Path, out_dir: Path, method: str, depth: str, layout: str,

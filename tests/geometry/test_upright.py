@@ -110,6 +110,13 @@ def test_dumps_of_a_sideways_capture_are_at_the_stored_orientation(tmp_path):
     assert main(["plan", str(side), "--out", str(out), "--layout", "oracle", "--depth",
                  "oracle", "--doors", "oracle", "--dump"]) == 0
     cap = read_capture(side)
+    report = json.loads((out / "report.json").read_text())
+    assert any("turned upright" in w for w in report["warnings"])
+    raw = tmp_path / "raw"
+    assert main(["plan", str(side), "--out", str(raw), "--layout", "oracle", "--depth",
+                 "oracle", "--doors", "oracle", "--no-upright"]) == 0
+    assert not any("turned upright" in w
+                   for w in json.loads((raw / "report.json").read_text())["warnings"])
     boxes = json.loads((out / "dump" / "doors.json").read_text())
     for f in cap.frames:
         np.testing.assert_array_equal(read_layout_png(out / "dump" / "layout" / f"{f.id}.png"),
