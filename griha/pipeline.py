@@ -1100,7 +1100,7 @@ def make_plan(
         obs = observe_frames(capture, inputs, method, opts, theta=theta0)
     # A floor estimated from the network's depth is as uncertain as its scale: calibrate it
     # with a wide prior; one from sensor depth is kept.
-    from_model_depth = inputs.floor_y_source != "capture" and depth == "model"
+    from_model_depth = inputs.floor_y_source == "estimated" and depth == "model"
     reports, theta, warnings = solve_rooms(
         capture, obs, method, opts, theta=theta0,
         calibrate_floor=opts.floor == "calibrate"

@@ -33,12 +33,11 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from griha.geometry.upright import turn_box, turn_intrinsics, turn_quaternion, turn_raster
+from griha.geometry.upright import turn_raster
 from griha.io.capture import (
     Capture,
     Frame,
     Intrinsics,
-    Pose,
     read_capture,
     read_depth_png,
     read_layout_png,
@@ -46,6 +45,7 @@ from griha.io.capture import (
     write_depth_png,
     write_layout_png,
 )
+from griha.io.upright import turn_frame
 
 __all__ = ["VARIANTS", "write_variant"]
 
@@ -82,13 +82,6 @@ def _scale(K: Intrinsics, s: int):
     return K2, raster, lambda b: tuple(float(v) * s for v in b)
 
 
-def _sideways(K: Intrinsics):
-    k = 3  # three counter-clockwise quarter turns: one clockwise
-    K2 = Intrinsics(*turn_intrinsics(K.width, K.height, K.fx, K.fy, K.cx, K.cy, k))
-    return (K2, lambda a, nearest: turn_raster(a, k),
-            lambda b: turn_box(b, K.width, K.height, k), k)
-
-
 def write_variant(src: str | Path, dst: str | Path, variant: str) -> Path:
     """Write ``variant`` (one of :data:`VARIANTS`) of the capture ``src`` into ``dst``.
 
@@ -114,12 +107,13 @@ def write_variant(src: str | Path, dst: str | Path, variant: str) -> Path:
     if cap.ground_truth_path is not None:
         shutil.copy(cap.ground_truth_path, dst / cap.ground_truth_path.name)
     frames, K0 = [], cap.intrinsics
-    out_k = {}
     for f in cap.frames:
-        K, turns = f.intrinsics, 0
-        if variant == "sideways":
-            K2, raster, box, turns = _sideways(K)
-        elif variant == "portrait":
+        K = f.intrinsics
+        if variant == "sideways":  # one clockwise turn: three counter-clockwise
+            _write_rasters(cap, f, dst, lambda a, nearest: turn_raster(a, 3))
+            frames.append(replace(turn_frame(f, 3), image=_png_name(f.image)))
+            continue
+        if variant == "portrait":
             K2, raster, box = _crop(K, min(K.width, int(round(K.height * 3 / 4))), K.height)
         elif variant == "wide":
             K2, raster, box = _crop(K, K.width, min(K.height, int(round(K.width * 9 / 16))))
@@ -127,15 +121,12 @@ def write_variant(src: str | Path, dst: str | Path, variant: str) -> Path:
             K2, raster, box = _scale(K, 2)
         else:
             K2, raster, box = K, (lambda a, nearest: a), (lambda b: tuple(b))
-        out_k[f.id] = K2
         _write_rasters(cap, f, dst, raster)
         doors = None if f.doors is None else tuple(
             b2 for b2 in (box(b) for b in f.doors) if b2 is not None)
-        pose = f.pose if not turns else Pose(f.pose.translation, tuple(
-            float(v) for v in turn_quaternion(f.pose.q, turns)))
-        frames.append(replace(f, image=_png_name(f.image), intrinsics=K2, pose=pose, doors=doors,
+        frames.append(replace(f, image=_png_name(f.image), intrinsics=K2, doors=doors,
                               own_intrinsics=f.own_intrinsics or variant == "frame_intrinsics"))
-    first = out_k[cap.frames[0].id] if frames else K0
+    first = frames[0].intrinsics if frames else K0
     new = Capture(root=dst, intrinsics=first if variant != "frame_intrinsics" else K0,
                   frames=frames, floor_y=None if variant == "no_floor_y" else cap.floor_y,
                   device_model=cap.device_model, extra=dict(cap.extra))
