@@ -32,6 +32,7 @@ from numpy.typing import NDArray
 from griha.geometry.boundary import FLOOR, floor_boundary_edges, floor_boundary_pixels
 from griha.geometry.ceiling import (
     ceiling_lower_boundary,
+    fill_from_ceiling,
     intersect_unit_ceiling,
     pair_by_azimuth,
     rescue_hidden_floor,
@@ -192,6 +193,23 @@ class PlanOptions:
             :mod:`griha.io.upright`); dumps are turned back.
         ceiling_tolerance: relative distance by which the ceiling must put a wall farther
             than the floor before a floor point is moved.
+        ceiling_fill: with ``ceiling_rescue``: image columns that show the wall-ceiling
+            boundary but no wall-floor boundary (a wide photo, or one close to a wall, that
+            cuts off the wall's foot) take their wall points from the ceiling boundary at the
+            room's ceiling height; a photo that shows no floor at all then still gives walls.
+        ceiling_refine: floor-plane with ``ceiling_rescue`` and the floor calibration: a
+            second pass after the calibration, with the calibrated camera heights: the room's
+            ceiling height is measured again, every column that shows the wall-ceiling
+            boundary takes its wall from it (not only hidden stretches: a learned wall-ceiling
+            boundary is several times more precise than the wall-floor one), and the floor is
+            calibrated again. On the synthetic world's train split (20 captures per preset,
+            `eval/model_plans.py --splits train --limit 20`, with ``ceiling_fill``): area MAPE
+            4.14 / 4.45 / 7.23 % -> 3.36 / 4.39 / 6.51 % (classrooms / offices / labs; 3.57 /
+            4.44 / 6.64 % without ``ceiling_fill``), aspect 1.09 / 1.95 / 2.25 -> 0.88 / 1.92 /
+            1.95 %. With the true poses (no drift) replacing the points in
+            one pass helps as much, but under drift it is worse than the default (labs 7.5 ->
+            11.0 %): the ceiling's walls scale differently with a wrong camera height than
+            the floor's do, which the calibration assumes. None: on for model layouts.
     """
 
     local: bool = True
@@ -219,6 +237,8 @@ class PlanOptions:
     wall_support: Literal["points", "consensus"] | None = None
     ceiling_rescue: bool | None = None
     ceiling_tolerance: float = 0.05
+    ceiling_fill: bool = True
+    ceiling_refine: bool | None = None
     upright: bool = True
 
     def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
@@ -236,6 +256,8 @@ class PlanOptions:
             if self.wall_support is None else self.wall_support,
             ceiling_rescue=(layout == "model") if self.ceiling_rescue is None
             else self.ceiling_rescue,
+            ceiling_refine=(layout == "model") if self.ceiling_refine is None
+            else self.ceiling_refine,
         )
 
 
@@ -280,8 +302,10 @@ class FrameObservation:
         height: floor-plane: the camera's height above the floor its rays were intersected
             with (metres).
         floor_offset: floor-plane: metres the floor was raised under this photo by the floor
-            calibration (its points scaled about the camera by ``(height - floor_offset) /
-            height``).
+            calibration against the capture's floor (both passes together with
+            ``ceiling_refine``).
+        ceiling_only: floor-plane: boundary points taken from the wall-ceiling boundary in
+            columns that show no wall-floor boundary (``ceiling_fill``).
         warnings: problems with this photo.
     """
 
@@ -294,6 +318,7 @@ class FrameObservation:
     floor_offset: float = 0.0
     hidden_floor: float = float("nan")
     ceiling_height: float | None = None
+    ceiling_only: int = 0
     warnings: list[str] = field(default_factory=list)
 
     @property
@@ -592,13 +617,18 @@ def _room_floors(capture: Capture, heights: dict[str, float | None]) -> dict[str
 
 def observe_frames(
     capture: Capture, inputs: Inputs, method: Method, options: PlanOptions,
-    *, theta: float | None = None,
+    *, theta: float | None = None, floor_offsets: dict[str, float] | None = None,
+    ceiling_walls: bool = False,
 ) -> dict[str, FrameObservation]:
     """Stage 2: each photo's wall-floor boundary in plan coordinates.
 
     Photos without a visible wall-floor boundary are kept with a warning and contribute
-    nothing. ``theta`` (radians): the building's Manhattan angle when known beforehand (see
-    :func:`line_manhattan_angle`); None: from the boundaries.
+    nothing (unless their wall-ceiling boundary gives their walls, ``options.ceiling_fill``).
+    ``theta`` (radians): the building's Manhattan angle when known beforehand (see
+    :func:`line_manhattan_angle`); None: from the boundaries. ``floor_offsets``: metres the
+    floor is raised under each photo (frame id; the floor calibration's result of a first
+    pass). ``ceiling_walls``: with ``options.ceiling_rescue``, every floor point that pairs
+    with a wall-ceiling point is moved to the wall the ceiling shows, not only hidden ones.
     """
     obs: dict[str, FrameObservation] = {}
     for f in capture.frames:
@@ -616,7 +646,7 @@ def observe_frames(
         K, t, q = f.intrinsics.K, f.pose.t, f.pose.q
         cam = np.array([t[0], -t[2]])
         if method == "floorplane":
-            floor_y = inputs.room_floor_y[f.room]
+            floor_y = inputs.room_floor_y[f.room] + (floor_offsets or {}).get(f.id, 0.0)
             o.height = float(t[1] - floor_y)
             parts = []
             for label, uv in floor_boundary_pixels(lab, "vertical").items():
@@ -657,7 +687,10 @@ def observe_frames(
     if method == "floorplane" and options.resplit_walls and any(o.segments for o in obs.values()):
         polys = {fid: _boundary_plan_points(o, inputs) for fid, o in obs.items()}
         if options.ceiling_rescue:
-            ceilings = _rescue_hidden_floor(obs, polys, inputs, options.ceiling_tolerance)
+            # tolerance -1: every paired point is moved to the ceiling's wall
+            ceilings = _rescue_hidden_floor(obs, polys, inputs,
+                                            -1.0 if ceiling_walls else options.ceiling_tolerance,
+                                            fill=options.ceiling_fill)
             for room, height in ceilings.items():
                 if height is None:
                     first = next(o for o in obs.values() if o.frame.room == room)
@@ -669,6 +702,10 @@ def observe_frames(
             theta = _tangent_angle(list(polys.values()))
         for fid, o in obs.items():
             _resplit_segments(o, polys[fid], theta, options)
+            if o.segments and len(o.points) == 0:  # walls from its ceiling boundary alone
+                o.warnings = [w.replace("photo skipped", "walls from its wall-ceiling boundary")
+                              .replace("(it only places doors)", "(walls from its wall-ceiling "
+                                       "boundary)") for w in o.warnings]
     return obs
 
 
@@ -688,7 +725,7 @@ def _boundary_plan_points(o: FrameObservation, inputs: Inputs, max_points: int =
     uv = floor_upper_boundary(inputs.layouts[f.id])
     step = max(1, -(-len(uv) // max_points))  # ceil: wider photos are thinned
     uv = uv[::step]
-    xy, ok = intersect_floor(uv, K, t, q, inputs.room_floor_y[f.room])
+    xy, ok = intersect_floor(uv, K, t, q, float(t[1]) - o.height)
     xy = xy[ok]
     return xy, _point_sigma(xy, cam), cam
 
@@ -704,37 +741,52 @@ def _point_sigma(xy: NDArray[np.float64], cam: NDArray[np.float64]) -> NDArray[n
 
 def _rescue_hidden_floor(
     obs: dict[str, FrameObservation], polys: dict, inputs: Inputs, tolerance: float,
+    *, fill: bool = True, max_points: int = 320,
 ) -> dict[str, float | None]:
     """Move floor points hidden by furniture out to the wall the ceiling shows (in place).
 
     ``polys`` are :func:`_boundary_plan_points` outputs, replaced by the corrected points.
-    Returns each room's ceiling height above its floor (metres; None when too few pairs),
-    see :mod:`griha.geometry.ceiling`.
+    ``tolerance``: see :func:`~griha.geometry.ceiling.rescue_hidden_floor` (-1: every paired
+    point is moved). ``fill``: columns with a wall-ceiling but no wall-floor boundary add
+    points from the ceiling (:func:`~griha.geometry.ceiling.fill_from_ceiling`), also for
+    photos with no floor at all; ``max_points`` thins the ceiling columns as
+    :func:`_boundary_plan_points` thins the floor's. Returns each room's ceiling height above
+    its floor (metres; None when too few pairs), see :mod:`griha.geometry.ceiling`.
     """
     unit: dict[str, NDArray[np.float64]] = {}
+    ceiling: dict[str, NDArray[np.float64]] = {}
     per_room: dict[str, list[NDArray[np.float64]]] = {}
     for fid, (xy, _, cam) in polys.items():
         o = obs[fid]
         f = o.frame
         per_room.setdefault(f.room, [])
-        if o.height is None or len(xy) == 0:
+        if o.height is None:
             continue
         uv = ceiling_lower_boundary(inputs.layouts[fid])
+        uv = uv[::max(1, -(-len(uv) // max_points))]
         cxy, ok = intersect_unit_ceiling(uv, f.intrinsics.K, f.pose.t, f.pose.q)
+        ceiling[fid] = cxy[ok]
+        if len(xy) == 0:
+            continue
         unit[fid] = pair_by_azimuth(cam, xy, cxy[ok])
         with np.errstate(invalid="ignore", divide="ignore"):
             per_room[f.room].append(o.height + np.linalg.norm(xy - cam, axis=1) / unit[fid])
     heights = {room: room_ceiling_height(np.concatenate(v)) if v else None
                for room, v in per_room.items()}
-    for fid, dc in unit.items():
+    for fid, cxy in ceiling.items():
         o = obs[fid]
         height = o.ceiling_height = heights[o.frame.room]
         if height is None:
             continue
         xy, _, cam = polys[fid]
-        xy, moved = rescue_hidden_floor(cam, xy, dc, o.height, height, tolerance=tolerance)
+        if fid in unit:
+            xy, moved = rescue_hidden_floor(cam, xy, unit[fid], o.height, height,
+                                            tolerance=tolerance)
+            o.hidden_floor = float(moved.mean()) if len(moved) else 0.0
+        if fill:
+            xy, added = fill_from_ceiling(cam, xy, cxy, height - o.height)
+            o.ceiling_only = int(added.sum())
         polys[fid] = (xy, _point_sigma(xy, cam), cam)
-        o.hidden_floor = float(moved.mean()) if len(moved) else 0.0
     return heights
 
 
@@ -1101,11 +1153,28 @@ def make_plan(
     # A floor estimated from the network's depth is as uncertain as its scale: calibrate it
     # with a wide prior; one from sensor depth is kept.
     from_model_depth = inputs.floor_y_source == "estimated" and depth == "model"
+    calibrate = opts.floor == "calibrate" and (inputs.floor_y_source == "capture"
+                                               or from_model_depth)
+    prior = opts.estimated_floor_std if from_model_depth else None
     reports, theta, warnings = solve_rooms(
-        capture, obs, method, opts, theta=theta0,
-        calibrate_floor=opts.floor == "calibrate"
-        and (inputs.floor_y_source == "capture" or from_model_depth),
-        floor_prior=opts.estimated_floor_std if from_model_depth else None)
+        capture, obs, method, opts, theta=theta0, calibrate_floor=calibrate, floor_prior=prior)
+    if opts.ceiling_refine and opts.ceiling_rescue and calibrate and method == "floorplane":
+        # Second pass: the calibrated camera heights measure the ceiling height afresh, every
+        # column that shows the wall-ceiling boundary takes its wall from it (a learned
+        # wall-ceiling boundary is several times more precise than the wall-floor one), and
+        # the floor calibration removes what is left.
+        offsets = {fid: o.floor_offset for fid, o in obs.items()}
+        first = {r.id: r.floor.offset for r in reports if r.floor is not None and r.floor.applied}
+        with threadpool_limits(1):
+            obs = observe_frames(capture, inputs, method, opts, theta=theta0,
+                                 floor_offsets=offsets, ceiling_walls=True)
+        reports, theta, warnings = solve_rooms(
+            capture, obs, method, opts, theta=theta0, calibrate_floor=True, floor_prior=prior)
+        for fid, o in obs.items():
+            o.floor_offset += offsets.get(fid, 0.0)
+        for r in reports:  # the reports give the total offset of both passes
+            if r.floor is not None and r.id in first:
+                r.floor.offset += first[r.id]
     warnings = pre_warnings + warnings
     door_ests = (place_doors(capture, inputs, reports, method, obs, theta,
                              register=opts.register_doors) if doors != "none" else [])

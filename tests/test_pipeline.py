@@ -291,3 +291,53 @@ def test_floor_from_mis_scaled_model_depth_is_self_calibrated(tmp_path, monkeypa
     err_cal = score_plan(calibrated.plan, gt).area_mape
     assert err_kept > 10            # (1.08)^2: 17 % too large
     assert err_cal < 2.0, (err_kept, err_cal)  # measured: 20.0 % -> 0.09 %
+
+
+def test_a_photo_that_shows_no_floor_gets_its_walls_from_the_ceiling(tmp_path):
+    """One corner photo's floor is cut off (labelled as the walls above it, as in a wide
+    photo): with ``ceiling_fill`` its walls come from its wall-ceiling boundary at the ceiling
+    height the other photos measure; without, it is skipped."""
+    from griha.geometry.boundary import FLOOR
+    from griha.io import read_layout_png, write_layout_png
+
+    wide = {"width": 160, "height": 120, "focal": 80.0}
+    root = write_fixture_capture(tmp_path / "cap", square_room(), **wide, pitch=0.0)
+    first = read_capture(root).frames[0]
+    lab = read_layout_png(root / first.layout)
+    for u in range(lab.shape[1]):  # each column's floor takes the label of the wall above it
+        col = lab[:, u]
+        floor = np.flatnonzero(col == FLOOR)
+        if len(floor):
+            col[floor] = col[floor[0] - 1]
+    write_layout_png(root / first.layout, lab)
+    capture = read_capture(root)
+    runs = {on: make_plan(capture, options=PlanOptions(resplit_walls=True, ceiling_rescue=True,
+                                                       ceiling_fill=on))
+            for on in (False, True)}
+    assert runs[False].observations[first.id].segments == []
+    assert any(f"{first.id}: no wall-floor boundary visible; photo skipped" in w
+               for w in runs[False].warnings)
+    o = runs[True].observations[first.id]
+    assert o.segments and o.ceiling_only > 100
+    assert any(f"{first.id}: no wall-floor boundary visible; walls from its wall-ceiling "
+               "boundary" in w for w in runs[True].warnings)
+    assert first.id in runs[True].rooms[0].frames
+    assert _score(runs[True], root).area_mape < 1.0
+
+
+def test_ceiling_refine_keeps_exact_inputs_exact(square, tmp_path):
+    """The second pass (walls from the ceiling at calibrated heights) changes nothing where
+    floor and ceiling boundaries are both exact, and it only runs with the calibration."""
+    wide = {"width": 160, "height": 120, "focal": 80.0}
+    root = write_fixture_capture(tmp_path / "cap", square_room(), **wide, pitch=0.0)
+    capture = read_capture(root)
+    base = dict(resplit_walls=True, ceiling_rescue=True, wall_support="consensus")
+    runs = {on: make_plan(capture, options=PlanOptions(**base, ceiling_refine=on))
+            for on in (False, True)}
+    for res in runs.values():
+        assert _score(res, root).area_mape < 1.0
+    a = runs[True].plan.room("room").polygon
+    b = runs[False].plan.room("room").polygon
+    assert np.abs(a - b).max() < 0.03
+    assert PlanOptions().resolved("floorplane", "model").ceiling_refine is True
+    assert PlanOptions().resolved("floorplane", "oracle").ceiling_refine is False

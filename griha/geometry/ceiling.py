@@ -16,6 +16,11 @@ give too small a ``d_f``, and so too small a ``T``; the room's ``T`` is the mode
 wall more than ``tolerance`` farther than the floor does, the floor point is moved out along
 its ray to the ceiling's distance (:func:`rescue_hidden_floor`).
 
+Where a photo shows a wall's top edge but not its foot (a wide photo, or one taken close to a
+wall), :func:`fill_from_ceiling` takes the wall from the ceiling boundary alone, at the room's
+``T``. The pipeline (``PlanOptions.ceiling_refine``) also runs a second pass after the floor
+calibration in which every column that shows the ceiling boundary takes its wall from it.
+
 Vertical drift of the poses shifts each camera's ``h``; ``T`` measured from the same drifted
 heights absorbs it, so a rescued point is scaled by drift like a floor point is (to first order,
 when the room's photos drift alike), and the floor calibration (:mod:`griha.geometry.floorcal`)
@@ -41,6 +46,7 @@ __all__ = [
     "pair_by_azimuth",
     "room_ceiling_height",
     "rescue_hidden_floor",
+    "fill_from_ceiling",
 ]
 
 
@@ -215,3 +221,56 @@ def rescue_hidden_floor(
         rescued = np.isfinite(wall) & (above > 0) & (df > 0) & (wall > (1 + tolerance) * df)
     xy[rescued] = cam + (xy[rescued] - cam) * (wall[rescued] / df[rescued])[:, None]
     return xy, rescued
+
+
+def fill_from_ceiling(
+    camera: ArrayLike, floor_xy: ArrayLike, ceiling_xy: ArrayLike, above: float, *,
+    max_gap_deg: float = 1.0,
+) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """Wall points from the wall-ceiling boundary where a photo shows no wall-floor boundary.
+
+    A photo cropped wide, or taken close to a wall, may show a wall's top edge but not its
+    foot. At azimuths (from the camera) farther than ``max_gap_deg`` from every floor point, a
+    unit-ceiling point at distance ``d_c`` puts the wall at ``above * d_c``. The result keeps
+    the floor points and adds those, all ordered from the left of the photo to its right
+    (decreasing plan azimuth, as the image columns of an upright photo run).
+
+    Args:
+        camera: (2,) the camera's plan position, metres.
+        floor_xy: (N, 2) plan points of the wall-floor boundary, metres, left to right.
+        ceiling_xy: (M, 2) plan points of the wall-ceiling boundary on the plane 1 m above
+            the camera (:func:`intersect_unit_ceiling`), metres.
+        above: the ceiling's height above the camera, metres (the room's ceiling height less
+            the camera's height above the floor).
+        max_gap_deg: a ceiling point within this azimuth of a floor point is not used.
+
+    Returns:
+        ``(xy, from_ceiling)``: (N + K, 2) plan points and the (N + K,) mask of the K added.
+
+    >>> floor = [[0.5, 3], [1, 3]]          # the right half of a wall 3 m ahead
+    >>> xy, new = fill_from_ceiling([0, 0], floor, [[-1, 2], [0.7, 2.1]], 1.5)
+    >>> xy.round(3).tolist(), new.tolist()  # the left one is added; the right one is covered
+    ([[-1.5, 3.0], [0.5, 3.0], [1.0, 3.0]], [True, False, False])
+    """
+    cam = np.asarray(camera, dtype=np.float64).reshape(2)
+    fl = np.asarray(floor_xy, dtype=np.float64).reshape(-1, 2)
+    ce = np.asarray(ceiling_xy, dtype=np.float64).reshape(-1, 2) - cam
+    ce = ce[np.isfinite(ce).all(axis=1)]
+    if len(ce) == 0 or not above > 0:
+        return fl.copy(), np.zeros(len(fl), dtype=bool)
+    both = np.concatenate([fl - cam, ce])
+    unit = both / np.maximum(np.linalg.norm(both, axis=1, keepdims=True), 1e-12)
+    ref = np.arctan2(unit[:, 1].sum(), unit[:, 0].sum())  # azimuths about the view direction
+    az = np.angle(np.exp(1j * (np.arctan2(both[:, 1], both[:, 0]) - ref)))
+    af, ac = az[:len(fl)], az[len(fl):]
+    if len(fl):
+        gap = np.abs(ac[:, None] - af[None, :]).min(axis=1)
+        keep = gap > np.radians(max_gap_deg)
+    else:
+        keep = np.ones(len(ce), dtype=bool)
+    if not keep.any():
+        return fl.copy(), np.zeros(len(fl), dtype=bool)
+    xy = np.concatenate([fl, cam + above * ce[keep]])
+    new = np.concatenate([np.zeros(len(fl), dtype=bool), np.ones(int(keep.sum()), dtype=bool)])
+    order = np.argsort(-np.concatenate([af, ac[keep]]), kind="stable")
+    return xy[order], new[order]

@@ -7,6 +7,7 @@ from griha.geometry.boundary import FLOOR
 from griha.geometry.camera import quat_from_yaw_pitch_roll
 from griha.geometry.ceiling import (
     ceiling_lower_boundary,
+    fill_from_ceiling,
     intersect_unit_ceiling,
     pair_by_azimuth,
     rescue_hidden_floor,
@@ -93,3 +94,27 @@ def test_a_photo_without_ceiling_pairs_nothing():
     assert np.isnan(dc).all()
     out, moved = rescue_hidden_floor(CAM, xy, dc, 1.5, 2.9)
     assert not moved.any()
+
+
+def test_columns_without_floor_get_walls_from_the_ceiling_on_the_walls():
+    """The right half of the photo loses its floor (labelled wall, as a photo whose wall foot
+    is out of frame): those columns get wall points from the ceiling, on the room's walls."""
+    lab, q = _photo()
+    cut = lab.copy()
+    cut[:, 160:][cut[:, 160:] == FLOOR] = cut[:, 160:].max()
+    xy, ok = intersect_floor(floor_upper_boundary(cut), K, T_WORLD, q, 0.0)
+    cxy, cok = intersect_unit_ceiling(ceiling_lower_boundary(cut), K, T_WORLD, q)
+    out, added = fill_from_ceiling(CAM, xy[ok], cxy[cok], 2.9 - 1.5)
+    assert 130 < added.sum() < 165  # about the 158 columns right of the cut
+    np.testing.assert_array_equal(out[~added], xy[ok])  # floor points kept, in their order
+    assert np.all(_distance_to_walls(out[added]) < 0.1)
+    # the points run left to right across the photo: those right of the cut come last
+    assert added[-130:].all() and not added[5:-160].any()
+    # nothing to add where the floor boundary covers every column, or without a ceiling height
+    _, none = fill_from_ceiling(CAM, *(a[o] for a, o in [(xy, ok)]), cxy[cok][:0], 1.4)
+    assert not none.any()
+    full, _ = intersect_floor(floor_upper_boundary(lab), K, T_WORLD, q, 0.0)
+    _, none = fill_from_ceiling(CAM, full, cxy[cok], 1.4)
+    assert none.sum() < 5
+    _, none = fill_from_ceiling(CAM, xy[ok], cxy[cok], 0.0)
+    assert not none.any()
