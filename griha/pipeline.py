@@ -197,19 +197,20 @@ class PlanOptions:
             boundary but no wall-floor boundary (a wide photo, or one close to a wall, that
             cuts off the wall's foot) take their wall points from the ceiling boundary at the
             room's ceiling height; a photo that shows no floor at all then still gives walls.
-        ceiling_refine: floor-plane with ``ceiling_rescue`` and the floor calibration: a
-            second pass after the calibration, with the calibrated camera heights: the room's
-            ceiling height is measured again, every column that shows the wall-ceiling
-            boundary takes its wall from it (not only hidden stretches: a learned wall-ceiling
-            boundary is several times more precise than the wall-floor one), and the floor is
-            calibrated again. On the synthetic world's train split (20 captures per preset,
-            `eval/model_plans.py --splits train --limit 20`, with ``ceiling_fill``): area MAPE
-            4.14 / 4.45 / 7.23 % -> 3.36 / 4.39 / 6.51 % (classrooms / offices / labs; 3.57 /
-            4.44 / 6.64 % without ``ceiling_fill``), aspect 1.09 / 1.95 / 2.25 -> 0.88 / 1.92 /
-            1.95 %. With the true poses (no drift) replacing the points in
-            one pass helps as much, but under drift it is worse than the default (labs 7.5 ->
-            11.0 %): the ceiling's walls scale differently with a wrong camera height than
-            the floor's do, which the calibration assumes. None: on for model layouts.
+        ceiling_refine: floor-plane with ``ceiling_rescue`` and the floor calibration: passes
+            after the calibration, with the calibrated camera heights: the room's ceiling
+            height is measured again, every column that shows the wall-ceiling boundary takes
+            its wall from it (not only hidden stretches: a learned wall-ceiling boundary is
+            several times more precise than the wall-floor one), and the floor is calibrated
+            again. The ceiling height measured from floor/ceiling pairs depends on the camera
+            heights (a height error ``e`` moves it by about ``e T / h``), which is why it is
+            measured again after each calibration. None: on for model layouts. Measured with
+            the bundled layout network (``python eval/model_plans.py --splits test train
+            --limit 10 --presets ... --variant ...``, 15 captures per preset,
+            `results/model_plans_ceiling.md`).
+        ceiling_passes: ``ceiling_refine``: passes in all, the first one included (each
+            later one re-measures the ceiling height with the heights the one before
+            calibrated).
     """
 
     local: bool = True
@@ -239,6 +240,7 @@ class PlanOptions:
     ceiling_tolerance: float = 0.05
     ceiling_fill: bool = True
     ceiling_refine: bool | None = None
+    ceiling_passes: int = 3
     upright: bool = True
 
     def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
@@ -1159,22 +1161,27 @@ def make_plan(
     reports, theta, warnings = solve_rooms(
         capture, obs, method, opts, theta=theta0, calibrate_floor=calibrate, floor_prior=prior)
     if opts.ceiling_refine and opts.ceiling_rescue and calibrate and method == "floorplane":
-        # Second pass: the calibrated camera heights measure the ceiling height afresh, every
-        # column that shows the wall-ceiling boundary takes its wall from it (a learned
+        # Later passes: the calibrated camera heights measure the ceiling height afresh,
+        # every column that shows the wall-ceiling boundary takes its wall from it (a learned
         # wall-ceiling boundary is several times more precise than the wall-floor one), and
         # the floor calibration removes what is left.
-        offsets = {fid: o.floor_offset for fid, o in obs.items()}
-        first = {r.id: r.floor.offset for r in reports if r.floor is not None and r.floor.applied}
-        with threadpool_limits(1):
-            obs = observe_frames(capture, inputs, method, opts, theta=theta0,
-                                 floor_offsets=offsets, ceiling_walls=True)
-        reports, theta, warnings = solve_rooms(
-            capture, obs, method, opts, theta=theta0, calibrate_floor=True, floor_prior=prior)
-        for fid, o in obs.items():
-            o.floor_offset += offsets.get(fid, 0.0)
-        for r in reports:  # the reports give the total offset of both passes
-            if r.floor is not None and r.id in first:
-                r.floor.offset += first[r.id]
+        earlier: dict[str, float] = {}  # room -> floor offset applied by the earlier passes
+        for _ in range(max(1, opts.ceiling_passes - 1)):
+            for r in reports:
+                if r.floor is not None and r.floor.applied:
+                    earlier[r.id] = earlier.get(r.id, 0.0) + r.floor.offset
+            offsets = {fid: o.floor_offset for fid, o in obs.items()}
+            with threadpool_limits(1):
+                obs = observe_frames(capture, inputs, method, opts, theta=theta0,
+                                     floor_offsets=offsets, ceiling_walls=True)
+            reports, theta, warnings = solve_rooms(
+                capture, obs, method, opts, theta=theta0, calibrate_floor=True,
+                floor_prior=prior)
+            for fid, o in obs.items():
+                o.floor_offset += offsets.get(fid, 0.0)
+        for r in reports:  # the reports give the total offset of all passes
+            if r.floor is not None and r.id in earlier:
+                r.floor.offset += earlier[r.id]
     warnings = pre_warnings + warnings
     door_ests = (place_doors(capture, inputs, reports, method, obs, theta,
                              register=opts.register_doors) if doors != "none" else [])

@@ -67,6 +67,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--ceiling-rescue", action=argparse.BooleanOptionalAction, default=None,
                    help="floorplane: move wall-floor boundary hidden by furniture out to the "
                         "wall the wall-ceiling boundary shows (default: on for model layouts)")
+    g.add_argument("--ceiling-refine", action=argparse.BooleanOptionalAction, default=None,
+                   help="floorplane with --ceiling-rescue: after the floor calibration, take "
+                        "every wall the wall-ceiling boundary shows from it and calibrate again "
+                        "(default: on for model layouts)")
     g.add_argument("--upright", action=argparse.BooleanOptionalAction, default=True,
                    help="turn photos stored sideways or upside down upright by their poses' "
                         "gravity before anything looks at them (default: on)")
@@ -176,8 +180,9 @@ def format_report(rep: dict[str, Any]) -> str:
             lines.append(f"| {r['id']} | not solved | {r['error']} | | | {ae} | {re_} |")
     rescued = [r for r in rep["rooms"] if r.get("ceiling_height") is not None]
     if rescued:
-        lines += ["", "Wall-floor boundary hidden by furniture, moved out to the wall the "
-                      "wall-ceiling boundary shows: " + ", ".join(
+        lines += ["", "Boundary points placed by the wall-ceiling boundary (where furniture "
+                      "hides the wall's foot; after the floor calibration, with the ceiling "
+                      "refinement, wherever the ceiling boundary is seen): " + ", ".join(
                           f"{r['id']} {100 * r['hidden_floor_share']:.0f} % of its points "
                           f"(ceiling {r['ceiling_height']:.2f} m above the floor)"
                           for r in rescued)]
@@ -286,7 +291,8 @@ def _options(args: argparse.Namespace):
     return PlanOptions(local=args.local, global_=args.global_, boundary=args.boundary,
                        shared_walls=args.shared_walls, floor=args.floor,
                        manhattan=args.manhattan, wall_support=args.wall_support,
-                       ceiling_rescue=args.ceiling_rescue, upright=args.upright)
+                       ceiling_rescue=args.ceiling_rescue, ceiling_refine=args.ceiling_refine,
+                       upright=args.upright)
 
 
 def plan_one(capture_dir: Path, out_dir: Path, method: str, depth: str, layout: str,

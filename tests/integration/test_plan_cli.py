@@ -56,11 +56,12 @@ def test_plan_tiny_synthetic_capture(synth_capture, tmp_path, capsys):
 def test_back_end_switches_reach_the_pipeline(synth_capture, tmp_path):
     out = tmp_path / "out"
     assert main(["plan", str(synth_capture), "--out", str(out), *ORACLE, "--manhattan", "lines",
-                 "--wall-support", "consensus", "--ceiling-rescue"]) == 0
+                 "--wall-support", "consensus", "--ceiling-rescue", "--ceiling-refine"]) == 0
     report = json.loads((out / "report.json").read_text())
     assert report["options"]["manhattan"] == "lines"
     assert report["options"]["wall_support"] == "consensus"
     assert report["options"]["ceiling_rescue"] is True
+    assert report["options"]["ceiling_refine"] is True
     assert report["score"]["area_mape"] < 2.0
 
 
