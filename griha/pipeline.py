@@ -196,18 +196,28 @@ class PlanOptions:
         ceiling_fill: with ``ceiling_rescue``: image columns that show the wall-ceiling
             boundary but no wall-floor boundary (a wide photo, or one close to a wall, that
             cuts off the wall's foot) take their wall points from the ceiling boundary at the
-            room's ceiling height; a photo that shows no floor at all then still gives walls.
-        ceiling_refine: floor-plane with ``ceiling_rescue`` and the floor calibration: passes
-            after the calibration, with the calibrated camera heights: the room's ceiling
-            height is measured again, every column that shows the wall-ceiling boundary takes
-            its wall from it (not only hidden stretches: a learned wall-ceiling boundary is
-            several times more precise than the wall-floor one), and the floor is calibrated
-            again. The ceiling height measured from floor/ceiling pairs depends on the camera
-            heights (a height error ``e`` moves it by about ``e T / h``), which is why it is
-            measured again after each calibration. None: on for model layouts. Measured with
-            the bundled layout network (``python eval/model_plans.py --splits test train
-            --limit 10 --presets ... --variant ...``, 15 captures per preset,
-            `results/model_plans_ceiling.md`).
+            room's ceiling height: ``"photos"`` (default) only in photos that give no wall
+            segment from their floor (otherwise skipped), ``"columns"`` in every photo,
+            ``"off"``. ``"columns"`` depends on the room's ceiling height, which the
+            floor/ceiling pairs measure too low where furniture hides most wall feet; it was
+            slightly worse on the benchmark floors (5.82 / 7.27 / 9.09 -> 5.99 / 7.56 /
+            9.27 % area, classrooms / offices / labs) and helped 16:9 crops a little (15.8
+            -> 14.5 %, 6 captures); ``"photos"`` changed nothing on either (no photo there
+            lacks floor entirely).
+        ceiling_refine: floor-plane with ``ceiling_rescue`` and the floor calibration (off by
+            default): passes after the calibration, with the calibrated camera heights, in
+            which the room's ceiling height is measured again and every column that shows
+            the wall-ceiling boundary takes its wall from it (a learned wall-ceiling boundary
+            is several times more precise than the wall-floor one), then the floor is
+            calibrated again. It helped on the synthetic world's captures (train split, 20
+            per preset, 2 passes with ``ceiling_fill="columns"``: 4.14 / 4.45 / 7.23 -> 3.36
+            / 4.39 / 6.51 % area, classrooms / offices / labs) but not on the benchmark
+            floors, which have longer walks and more drift (2 passes: 5.82 / 7.27 / 9.09 ->
+            6.61 / 7.74 / 10.54 %; 3 passes: 8.40 / 8.00 / 15.33 %), see
+            ``results/model_plans_ceiling*.md``. The reason: the ceiling height measured from
+            floor/ceiling pairs is biased low where furniture hides most wall feet (0.1 m in
+            labs after the calibration, 0.3 m before) and moves with the camera heights, so
+            walls taken from the ceiling inherit a room-wide scale error.
         ceiling_passes: ``ceiling_refine``: passes in all, the first one included (each
             later one re-measures the ceiling height with the heights the one before
             calibrated).
@@ -238,9 +248,9 @@ class PlanOptions:
     wall_support: Literal["points", "consensus"] | None = None
     ceiling_rescue: bool | None = None
     ceiling_tolerance: float = 0.05
-    ceiling_fill: bool = True
-    ceiling_refine: bool | None = None
-    ceiling_passes: int = 3
+    ceiling_fill: Literal["off", "photos", "columns"] = "photos"
+    ceiling_refine: bool = False
+    ceiling_passes: int = 2
     upright: bool = True
 
     def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
@@ -258,8 +268,6 @@ class PlanOptions:
             if self.wall_support is None else self.wall_support,
             ceiling_rescue=(layout == "model") if self.ceiling_rescue is None
             else self.ceiling_rescue,
-            ceiling_refine=(layout == "model") if self.ceiling_refine is None
-            else self.ceiling_refine,
         )
 
 
@@ -743,17 +751,19 @@ def _point_sigma(xy: NDArray[np.float64], cam: NDArray[np.float64]) -> NDArray[n
 
 def _rescue_hidden_floor(
     obs: dict[str, FrameObservation], polys: dict, inputs: Inputs, tolerance: float,
-    *, fill: bool = True, max_points: int = 320,
+    *, fill: Literal["off", "photos", "columns"] = "photos", max_points: int = 320,
 ) -> dict[str, float | None]:
     """Move floor points hidden by furniture out to the wall the ceiling shows (in place).
 
     ``polys`` are :func:`_boundary_plan_points` outputs, replaced by the corrected points.
     ``tolerance``: see :func:`~griha.geometry.ceiling.rescue_hidden_floor` (-1: every paired
-    point is moved). ``fill``: columns with a wall-ceiling but no wall-floor boundary add
-    points from the ceiling (:func:`~griha.geometry.ceiling.fill_from_ceiling`), also for
-    photos with no floor at all; ``max_points`` thins the ceiling columns as
-    :func:`_boundary_plan_points` thins the floor's. Returns each room's ceiling height above
-    its floor (metres; None when too few pairs), see :mod:`griha.geometry.ceiling`.
+    point is moved). ``fill`` (see ``PlanOptions.ceiling_fill``): columns with a wall-ceiling
+    but no wall-floor boundary add points from the ceiling
+    (:func:`~griha.geometry.ceiling.fill_from_ceiling`), in photos that give no wall segment
+    from their floor (``"photos"``) or in all (``"columns"``); ``max_points`` thins the
+    ceiling columns as :func:`_boundary_plan_points` thins the floor's. Returns each room's
+    ceiling height above its floor (metres; None when too few pairs), see
+    :mod:`griha.geometry.ceiling`.
     """
     unit: dict[str, NDArray[np.float64]] = {}
     ceiling: dict[str, NDArray[np.float64]] = {}
@@ -785,7 +795,7 @@ def _rescue_hidden_floor(
             xy, moved = rescue_hidden_floor(cam, xy, unit[fid], o.height, height,
                                             tolerance=tolerance)
             o.hidden_floor = float(moved.mean()) if len(moved) else 0.0
-        if fill:
+        if fill == "columns" or (fill == "photos" and not o.segments):
             xy, added = fill_from_ceiling(cam, xy, cxy, height - o.height)
             o.ceiling_only = int(added.sum())
         polys[fid] = (xy, _point_sigma(xy, cam), cam)

@@ -295,8 +295,8 @@ def test_floor_from_mis_scaled_model_depth_is_self_calibrated(tmp_path, monkeypa
 
 def test_a_photo_that_shows_no_floor_gets_its_walls_from_the_ceiling(tmp_path):
     """One corner photo's floor is cut off (labelled as the walls above it, as in a wide
-    photo): with ``ceiling_fill`` its walls come from its wall-ceiling boundary at the ceiling
-    height the other photos measure; without, it is skipped."""
+    photo): with ``ceiling_fill="photos"`` (the default) its walls come from its wall-ceiling
+    boundary at the ceiling height the other photos measure; without, it is skipped."""
     from griha.geometry.boundary import FLOOR
     from griha.io import read_layout_png, write_layout_png
 
@@ -312,7 +312,7 @@ def test_a_photo_that_shows_no_floor_gets_its_walls_from_the_ceiling(tmp_path):
     write_layout_png(root / first.layout, lab)
     capture = read_capture(root)
     runs = {on: make_plan(capture, options=PlanOptions(resplit_walls=True, ceiling_rescue=True,
-                                                       ceiling_fill=on))
+                                                       ceiling_fill="photos" if on else "off"))
             for on in (False, True)}
     assert runs[False].observations[first.id].segments == []
     assert any(f"{first.id}: no wall-floor boundary visible; photo skipped" in w
@@ -332,12 +332,12 @@ def test_ceiling_refine_keeps_exact_inputs_exact(square, tmp_path):
     root = write_fixture_capture(tmp_path / "cap", square_room(), **wide, pitch=0.0)
     capture = read_capture(root)
     base = dict(resplit_walls=True, ceiling_rescue=True, wall_support="consensus")
-    runs = {on: make_plan(capture, options=PlanOptions(**base, ceiling_refine=on))
+    runs = {on: make_plan(capture, options=PlanOptions(**base, ceiling_refine=on,
+                                                       ceiling_fill="columns"))
             for on in (False, True)}
     for res in runs.values():
         assert _score(res, root).area_mape < 1.0
     a = runs[True].plan.room("room").polygon
     b = runs[False].plan.room("room").polygon
     assert np.abs(a - b).max() < 0.03
-    assert PlanOptions().resolved("floorplane", "model").ceiling_refine is True
-    assert PlanOptions().resolved("floorplane", "oracle").ceiling_refine is False
+    assert PlanOptions().resolved("floorplane", "model").ceiling_refine is False
