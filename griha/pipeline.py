@@ -312,7 +312,7 @@ class FrameObservation:
         height: floor-plane: the camera's height above the floor its rays were intersected
             with (metres).
         floor_offset: floor-plane: metres the floor was raised under this photo by the floor
-            calibration against the capture's floor (both passes together with
+            calibration against the capture's floor (all passes together with
             ``ceiling_refine``).
         ceiling_only: floor-plane: boundary points taken from the wall-ceiling boundary in
             columns that show no wall-floor boundary (``ceiling_fill``).
@@ -712,10 +712,10 @@ def observe_frames(
             theta = _tangent_angle(list(polys.values()))
         for fid, o in obs.items():
             _resplit_segments(o, polys[fid], theta, options)
-            if o.segments and len(o.points) == 0:  # walls from its ceiling boundary alone
-                o.warnings = [w.replace("photo skipped", "walls from its wall-ceiling boundary")
-                              .replace("(it only places doors)", "(walls from its wall-ceiling "
-                                       "boundary)") for w in o.warnings]
+            if o.segments and len(o.points) == 0:  # its walls come from the ceiling alone
+                o.warnings = [w for w in o.warnings if "no wall-floor boundary" not in w]
+                o.warnings.append(f"{fid}: no wall-floor boundary visible; walls from its "
+                                  "wall-ceiling boundary")
     return obs
 
 
