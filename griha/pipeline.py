@@ -29,7 +29,12 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from griha.geometry.boundary import FLOOR, floor_boundary_edges, floor_boundary_pixels
+from griha.geometry.boundary import (
+    FIRST_WALL,
+    FLOOR,
+    floor_boundary_edges,
+    floor_boundary_pixels,
+)
 from griha.geometry.ceiling import (
     ceiling_lower_boundary,
     fill_from_ceiling,
@@ -193,17 +198,22 @@ class PlanOptions:
             :mod:`griha.io.upright`); dumps are turned back.
         ceiling_tolerance: relative distance by which the ceiling must put a wall farther
             than the floor before a floor point is moved.
-        ceiling_fill: with ``ceiling_rescue``: image columns that show the wall-ceiling
-            boundary but no wall-floor boundary (a wide photo, or one close to a wall, that
-            cuts off the wall's foot) take their wall points from the ceiling boundary at the
-            room's ceiling height: ``"photos"`` (default) only in photos that give no wall
-            segment from their floor (otherwise skipped), ``"columns"`` in every photo,
-            ``"off"``. ``"columns"`` depends on the room's ceiling height, which the
-            floor/ceiling pairs measure too low where furniture hides most wall feet; it was
-            slightly worse on the benchmark floors (5.82 / 7.27 / 9.09 -> 5.99 / 7.56 /
-            9.27 % area, classrooms / offices / labs) and helped 16:9 crops a little (15.8
-            -> 14.5 %, 6 captures); ``"photos"`` changed nothing on either (no photo there
-            lacks floor entirely).
+        ceiling_fill: floor-plane (with ``resplit_walls`` only together with
+            ``ceiling_rescue``): image columns that show the wall-ceiling boundary but no
+            wall-floor boundary (a wide photo, or one close to a wall, that cuts off the
+            wall's foot) take their wall points from the ceiling boundary at the room's
+            ceiling height (measured from its photos' floor/ceiling pairs): ``"photos"``
+            (default) only in photos that give no wall segment from their floor (otherwise
+            skipped), ``"columns"`` in every photo, ``"off"``. On 16:9 crops of 6 test
+            captures with true layouts (``eval/capture_variants.py``) ``"photos"`` took area
+            MAPE from 12.5 % with 2 rooms unsolved to 4.1 % with none (``"columns"``: 4.4
+            %); with the layout network it changed nothing there (15.8 %; ``"columns"`` 14.5
+            %). ``"columns"`` depends on the room's ceiling height, which pairs of learned
+            boundaries measure too low where furniture hides most wall feet; with the layout
+            network it was slightly worse on the benchmark floors (5.82 / 7.27 / 9.09 ->
+            5.99 / 7.56 / 9.27 % area, classrooms / offices / labs), and with true layouts
+            too (2.11 / 1.71 / 2.06 -> 2.29 / 1.66 / 2.53 %). ``"photos"`` changed nothing
+            on the benchmark floors (no photo there lacks floor entirely).
         ceiling_refine: floor-plane with ``ceiling_rescue`` and the floor calibration (off by
             default): passes after the calibration, with the calibrated camera heights, in
             which the room's ceiling height is measured again and every column that shows
@@ -694,6 +704,8 @@ def observe_frames(
                 except ValueError as exc:
                     o.warnings.append(f"{f.id}: no corner found ({exc}); photo skipped")
         obs[f.id] = o
+    if method == "floorplane" and not options.resplit_walls and options.ceiling_fill != "off":
+        _fill_labels_from_ceiling(obs, inputs, options)
     if method == "floorplane" and options.resplit_walls and any(o.segments for o in obs.values()):
         polys = {fid: _boundary_plan_points(o, inputs) for fid, o in obs.items()}
         if options.ceiling_rescue:
@@ -800,6 +812,68 @@ def _rescue_hidden_floor(
             o.ceiling_only = int(added.sum())
         polys[fid] = (xy, _point_sigma(xy, cam), cam)
     return heights
+
+
+def _fill_labels_from_ceiling(
+    obs: dict[str, FrameObservation], inputs: Inputs, options: PlanOptions,
+) -> None:
+    """Per-label segments: walls' columns without a wall-floor boundary get ceiling points.
+
+    For layouts whose wall labels are trusted: columns of a wall that show its wall-ceiling
+    but not its wall-floor boundary add points from the ceiling (in place).
+
+    Each room's ceiling height is the mode of its photos' floor/ceiling pairs (see
+    :mod:`griha.geometry.ceiling`); a wall label's floor points and its ceiling-only points
+    (:func:`~griha.geometry.ceiling.fill_from_ceiling`) then make its segment. With
+    ``options.ceiling_fill == "photos"`` only photos without any floor segment are filled.
+    """
+    ceiling: dict[str, tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
+    per_room: dict[str, list[NDArray[np.float64]]] = {}
+    for fid, o in obs.items():
+        if o.height is None:
+            continue
+        f = o.frame
+        cam = np.array([f.pose.t[0], -f.pose.t[2]])
+        uv = ceiling_lower_boundary(inputs.layouts[fid])
+        cxy, ok = intersect_unit_ceiling(uv, f.intrinsics.K, f.pose.t, f.pose.q)
+        ceiling[fid] = (uv[ok], cxy[ok])
+        if len(o.points) and ok.any():
+            with np.errstate(invalid="ignore", divide="ignore"):
+                dc = pair_by_azimuth(cam, o.points, cxy[ok])
+                per_room.setdefault(f.room, []).append(
+                    o.height + np.linalg.norm(o.points - cam, axis=1) / dc)
+    heights = {room: room_ceiling_height(np.concatenate(v)) for room, v in per_room.items()}
+    for fid, (uv, cxy) in ceiling.items():
+        o = obs[fid]
+        f = o.frame
+        height = heights.get(f.room)
+        if height is None or len(cxy) == 0 or (options.ceiling_fill == "photos" and o.segments):
+            continue
+        lab = inputs.layouts[fid]
+        cam = np.array([f.pose.t[0], -f.pose.t[2]])
+        # the edge lies half a pixel above the wall pixel under it
+        below = lab[np.clip((uv[:, 1] + 0.5).astype(int), 0, lab.shape[0] - 1),
+                    uv[:, 0].astype(int)]
+        by_label = {s.label: s for s in o.segments}
+        for label in np.unique(below[below >= FIRST_WALL]):
+            seg = by_label.get(int(label))
+            floor_xy = seg.points if seg is not None else np.zeros((0, 2))
+            xy, added = fill_from_ceiling(cam, floor_xy, cxy[below == label], height - o.height)
+            if not added.any():
+                continue
+            new = segment_from_points(f.id, int(label), xy, cam,
+                                      min_points=options.min_segment_points)
+            if new is not None:
+                by_label[int(label)] = new
+                o.ceiling_only += int(added.sum())
+        if o.ceiling_only:
+            o.ceiling_height = height
+            had_floor = bool(o.segments)
+            o.segments = list(by_label.values())
+            if not had_floor:
+                o.warnings = [w for w in o.warnings if "no wall-floor boundary" not in w]
+                o.warnings.append(f"{fid}: no wall-floor boundary visible; walls from its "
+                                  "wall-ceiling boundary")
 
 
 def _resplit_segments(o: FrameObservation, poly, theta: float, options: PlanOptions) -> None:

@@ -293,7 +293,9 @@ def test_floor_from_mis_scaled_model_depth_is_self_calibrated(tmp_path, monkeypa
     assert err_cal < 2.0, (err_kept, err_cal)  # measured: 20.0 % -> 0.09 %
 
 
-def test_a_photo_that_shows_no_floor_gets_its_walls_from_the_ceiling(tmp_path):
+@pytest.mark.parametrize("path", [dict(resplit_walls=True, ceiling_rescue=True),
+                                  dict(resplit_walls=False)], ids=["resplit", "labels"])
+def test_a_photo_that_shows_no_floor_gets_its_walls_from_the_ceiling(tmp_path, path):
     """One corner photo's floor is cut off (labelled as the walls above it, as in a wide
     photo): with ``ceiling_fill="photos"`` (the default) its walls come from its wall-ceiling
     boundary at the ceiling height the other photos measure; without, it is skipped."""
@@ -311,7 +313,7 @@ def test_a_photo_that_shows_no_floor_gets_its_walls_from_the_ceiling(tmp_path):
             col[floor] = col[floor[0] - 1]
     write_layout_png(root / first.layout, lab)
     capture = read_capture(root)
-    runs = {on: make_plan(capture, options=PlanOptions(resplit_walls=True, ceiling_rescue=True,
+    runs = {on: make_plan(capture, options=PlanOptions(**path,
                                                        ceiling_fill="photos" if on else "off"))
             for on in (False, True)}
     assert runs[False].observations[first.id].segments == []
