@@ -763,7 +763,7 @@ def _point_sigma(xy: NDArray[np.float64], cam: NDArray[np.float64]) -> NDArray[n
 
 def _rescue_hidden_floor(
     obs: dict[str, FrameObservation], polys: dict, inputs: Inputs, tolerance: float,
-    *, fill: Literal["off", "photos", "columns"] = "photos", max_points: int = 320,
+    *, fill: Literal["off", "photos", "columns"] = "photos",
 ) -> dict[str, float | None]:
     """Move floor points hidden by furniture out to the wall the ceiling shows (in place).
 
@@ -772,9 +772,8 @@ def _rescue_hidden_floor(
     point is moved). ``fill`` (see ``PlanOptions.ceiling_fill``): columns with a wall-ceiling
     but no wall-floor boundary add points from the ceiling
     (:func:`~griha.geometry.ceiling.fill_from_ceiling`), in photos that give no wall segment
-    from their floor (``"photos"``) or in all (``"columns"``); ``max_points`` thins the
-    ceiling columns as :func:`_boundary_plan_points` thins the floor's. Returns each room's
-    ceiling height above its floor (metres; None when too few pairs), see
+    from their floor (``"photos"``) or in all (``"columns"``). Returns each room's ceiling
+    height above its floor (metres; None when too few pairs), see
     :mod:`griha.geometry.ceiling`.
     """
     unit: dict[str, NDArray[np.float64]] = {}
@@ -787,7 +786,6 @@ def _rescue_hidden_floor(
         if o.height is None:
             continue
         uv = ceiling_lower_boundary(inputs.layouts[fid])
-        uv = uv[::max(1, -(-len(uv) // max_points))]
         cxy, ok = intersect_unit_ceiling(uv, f.intrinsics.K, f.pose.t, f.pose.q)
         ceiling[fid] = cxy[ok]
         if len(xy) == 0:
@@ -808,7 +806,9 @@ def _rescue_hidden_floor(
                                             tolerance=tolerance)
             o.hidden_floor = float(moved.mean()) if len(moved) else 0.0
         if fill == "columns" or (fill == "photos" and not o.segments):
-            xy, added = fill_from_ceiling(cam, xy, cxy, height - o.height)
+            # thinned like the floor points (the run splitting grows with their square)
+            step = max(1, -(-len(cxy) // 320))
+            xy, added = fill_from_ceiling(cam, xy, cxy[::step], height - o.height)
             o.ceiling_only = int(added.sum())
         polys[fid] = (xy, _point_sigma(xy, cam), cam)
     return heights
