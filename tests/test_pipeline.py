@@ -343,3 +343,29 @@ def test_ceiling_refine_keeps_exact_inputs_exact(square, tmp_path):
     b = runs[False].plan.room("room").polygon
     assert np.abs(a - b).max() < 0.03
     assert PlanOptions().resolved("floorplane", "model").ceiling_refine is False
+
+
+def test_column_fill_on_trusted_labels_adds_ceiling_points_on_the_walls(tmp_path):
+    """``ceiling_fill="columns"`` with per-label segments: a photo whose right half lost its
+    floor keeps its floor segments and gains ceiling points there; the room stays exact."""
+    from griha.geometry.boundary import FLOOR
+    from griha.io import read_layout_png, write_layout_png
+
+    wide = {"width": 160, "height": 120, "focal": 80.0}
+    root = write_fixture_capture(tmp_path / "cap", square_room(), **wide, pitch=0.0)
+    first = read_capture(root).frames[0]
+    lab = read_layout_png(root / first.layout)
+    for u in range(lab.shape[1] // 2, lab.shape[1]):
+        col = lab[:, u]
+        floor = np.flatnonzero(col == FLOOR)
+        if len(floor):
+            col[floor] = col[floor[0] - 1]
+    write_layout_png(root / first.layout, lab)
+    capture = read_capture(root)
+    res = make_plan(capture, options=PlanOptions(resplit_walls=False, ceiling_fill="columns"))
+    o = res.observations[first.id]
+    assert o.ceiling_only > 30 and o.ceiling_height == pytest.approx(2.8, abs=0.05)
+    assert not any(first.id in w and "wall-ceiling" in w for w in res.warnings)
+    assert _score(res, root).area_mape < 1.0
+    base = make_plan(capture, options=PlanOptions(resplit_walls=False, ceiling_fill="photos"))
+    assert base.observations[first.id].ceiling_only == 0  # it has floor segments: untouched
