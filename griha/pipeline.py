@@ -208,13 +208,14 @@ class PlanOptions:
             captures with true layouts (``eval/capture_variants.py``) ``"photos"`` took area
             MAPE from 12.5 % with 2 rooms unsolved to 4.1 % with none (``"columns"``: 4.4
             %, a one-off run); with the layout network it changed nothing there (15.8 %;
-            ``"columns"`` 14.5 %, one-off). ``"columns"`` depends on the room's ceiling height, which pairs of learned
-            boundaries measure too low where furniture hides most wall feet; with the layout
-            network it was slightly worse on the benchmark floors (5.82 / 7.27 / 9.09 ->
-            5.99 / 7.56 / 9.27 % area, classrooms / offices / labs,
-            ``results/model_plans_ceiling_bench.md``), and with true layouts too (2.11 / 1.71
-            / 2.06 -> 2.29 / 1.66 / 2.53 %, one-off). ``"photos"`` changed nothing
-            on the benchmark floors (no photo there lacks floor entirely).
+            ``"columns"`` 14.5 %, one-off). ``"columns"`` depends on the room's ceiling
+            height, which pairs of learned boundaries measure too low where furniture hides
+            most wall feet (``results/ceiling_height*.md``); with the layout network it was
+            slightly worse on the benchmark floors (5.82 / 7.27 / 9.09 -> 5.99 / 7.56 / 9.27
+            % area, classrooms / offices / labs, ``results/model_plans_ceiling_bench.md``),
+            and with true layouts too (2.11 / 1.71 / 2.06 -> 2.29 / 1.66 / 2.53 %,
+            one-off). ``"photos"`` changed nothing on the benchmark floors (no photo there
+            lacks floor entirely).
         ceiling_refine: floor-plane with ``ceiling_rescue`` and the floor calibration (off by
             default): passes after the calibration, with the calibrated camera heights, in
             which the room's ceiling height is measured again and every column that shows
