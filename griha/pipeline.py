@@ -727,9 +727,7 @@ def observe_frames(
         for fid, o in obs.items():
             _resplit_segments(o, polys[fid], theta, options)
             if o.segments and len(o.points) == 0:  # its walls come from the ceiling alone
-                o.warnings = [w for w in o.warnings if "no wall-floor boundary" not in w]
-                o.warnings.append(f"{fid}: no wall-floor boundary visible; walls from its "
-                                  "wall-ceiling boundary")
+                _walls_from_ceiling_only(o)
     return obs
 
 
@@ -763,6 +761,53 @@ def _point_sigma(xy: NDArray[np.float64], cam: NDArray[np.float64]) -> NDArray[n
     return 0.01 + 0.004 * r**2
 
 
+def _room_ceilings(
+    obs: dict[str, FrameObservation], inputs: Inputs, floor_points: dict[str, NDArray],
+) -> tuple[dict[str, tuple[NDArray, NDArray]], dict[str, NDArray], dict[str, float | None]]:
+    """Each photo's wall-ceiling boundary and each room's ceiling height from the pairs.
+
+    Args:
+        obs: stage 2's floor-plane observations (photos without ``height`` are left out).
+        inputs: the layouts.
+        floor_points: frame id -> (N, 2) the photo's floor boundary in the plan, metres.
+
+    Returns:
+        ``(ceiling, unit, heights)``: frame id -> ``(uv, xy)`` of its wall-ceiling boundary
+        pixels and their plan points on the plane 1 m above the camera; frame id -> (N,) the
+        unit-ceiling distance paired with each floor point (NaN: unpaired; photos with floor
+        points only); room -> its ceiling height above the floor (metres; None when too few
+        pairs), see :mod:`griha.geometry.ceiling`.
+    """
+    ceiling: dict[str, tuple[NDArray, NDArray]] = {}
+    unit: dict[str, NDArray] = {}
+    per_room: dict[str, list[NDArray[np.float64]]] = {}
+    for fid, o in obs.items():
+        f = o.frame
+        per_room.setdefault(f.room, [])
+        if o.height is None:
+            continue
+        uv = ceiling_lower_boundary(inputs.layouts[fid])
+        cxy, ok = intersect_unit_ceiling(uv, f.intrinsics.K, f.pose.t, f.pose.q)
+        ceiling[fid] = (uv[ok], cxy[ok])
+        xy = floor_points[fid]
+        if len(xy) == 0:
+            continue
+        cam = np.array([f.pose.t[0], -f.pose.t[2]])
+        with np.errstate(invalid="ignore", divide="ignore"):
+            unit[fid] = pair_by_azimuth(cam, xy, cxy[ok])
+            per_room[f.room].append(o.height + np.linalg.norm(xy - cam, axis=1) / unit[fid])
+    heights = {room: room_ceiling_height(np.concatenate(v)) if v else None
+               for room, v in per_room.items()}
+    return ceiling, unit, heights
+
+
+def _walls_from_ceiling_only(o: FrameObservation) -> None:
+    """A photo with no wall-floor boundary whose walls came from its ceiling: say so."""
+    o.warnings = [w for w in o.warnings if "no wall-floor boundary" not in w]
+    o.warnings.append(f"{o.frame.id}: no wall-floor boundary visible; walls from its "
+                      "wall-ceiling boundary")
+
+
 def _rescue_hidden_floor(
     obs: dict[str, FrameObservation], polys: dict, inputs: Inputs, tolerance: float,
     *, fill: Literal["off", "photos", "columns"] = "photos",
@@ -778,26 +823,8 @@ def _rescue_hidden_floor(
     height above its floor (metres; None when too few pairs), see
     :mod:`griha.geometry.ceiling`.
     """
-    unit: dict[str, NDArray[np.float64]] = {}
-    ceiling: dict[str, NDArray[np.float64]] = {}
-    per_room: dict[str, list[NDArray[np.float64]]] = {}
-    for fid, (xy, _, cam) in polys.items():
-        o = obs[fid]
-        f = o.frame
-        per_room.setdefault(f.room, [])
-        if o.height is None:
-            continue
-        uv = ceiling_lower_boundary(inputs.layouts[fid])
-        cxy, ok = intersect_unit_ceiling(uv, f.intrinsics.K, f.pose.t, f.pose.q)
-        ceiling[fid] = cxy[ok]
-        if len(xy) == 0:
-            continue
-        unit[fid] = pair_by_azimuth(cam, xy, cxy[ok])
-        with np.errstate(invalid="ignore", divide="ignore"):
-            per_room[f.room].append(o.height + np.linalg.norm(xy - cam, axis=1) / unit[fid])
-    heights = {room: room_ceiling_height(np.concatenate(v)) if v else None
-               for room, v in per_room.items()}
-    for fid, cxy in ceiling.items():
+    ceiling, unit, heights = _room_ceilings(obs, inputs, {fid: p[0] for fid, p in polys.items()})
+    for fid, (_, cxy) in ceiling.items():
         o = obs[fid]
         height = o.ceiling_height = heights[o.frame.room]
         if height is None:
@@ -825,30 +852,18 @@ def _fill_labels_from_ceiling(
     but not its wall-floor boundary add points from the ceiling (in place).
 
     Each room's ceiling height is the mode of its photos' floor/ceiling pairs (see
-    :mod:`griha.geometry.ceiling`); a wall label's floor points and its ceiling-only points
+    :func:`_room_ceilings`); a wall label's floor points and its ceiling-only points
     (:func:`~griha.geometry.ceiling.fill_from_ceiling`) then make its segment. With
     ``options.ceiling_fill == "photos"`` only photos without any floor segment are filled.
     """
-    ceiling: dict[str, tuple[NDArray[np.float64], NDArray[np.float64]]] = {}
-    per_room: dict[str, list[NDArray[np.float64]]] = {}
-    for fid, o in obs.items():
-        if o.height is None:
-            continue
-        f = o.frame
-        cam = np.array([f.pose.t[0], -f.pose.t[2]])
-        uv = ceiling_lower_boundary(inputs.layouts[fid])
-        cxy, ok = intersect_unit_ceiling(uv, f.intrinsics.K, f.pose.t, f.pose.q)
-        ceiling[fid] = (uv[ok], cxy[ok])
-        if len(o.points) and ok.any():
-            with np.errstate(invalid="ignore", divide="ignore"):
-                dc = pair_by_azimuth(cam, o.points, cxy[ok])
-                per_room.setdefault(f.room, []).append(
-                    o.height + np.linalg.norm(o.points - cam, axis=1) / dc)
-    heights = {room: room_ceiling_height(np.concatenate(v)) for room, v in per_room.items()}
+    if options.ceiling_fill == "photos" and all(o.segments for o in obs.values()
+                                                if o.height is not None):
+        return  # nothing to fill: skip the ceiling boundaries of every photo
+    ceiling, _, heights = _room_ceilings(obs, inputs, {fid: o.points for fid, o in obs.items()})
     for fid, (uv, cxy) in ceiling.items():
         o = obs[fid]
         f = o.frame
-        height = heights.get(f.room)
+        height = heights[f.room]
         if height is None or len(cxy) == 0 or (options.ceiling_fill == "photos" and o.segments):
             continue
         lab = inputs.layouts[fid]
@@ -873,9 +888,7 @@ def _fill_labels_from_ceiling(
             had_floor = bool(o.segments)
             o.segments = list(by_label.values())
             if not had_floor:
-                o.warnings = [w for w in o.warnings if "no wall-floor boundary" not in w]
-                o.warnings.append(f"{fid}: no wall-floor boundary visible; walls from its "
-                                  "wall-ceiling boundary")
+                _walls_from_ceiling_only(o)
 
 
 def _resplit_segments(o: FrameObservation, poly, theta: float, options: PlanOptions) -> None:

@@ -293,12 +293,9 @@ def test_floor_from_mis_scaled_model_depth_is_self_calibrated(tmp_path, monkeypa
     assert err_cal < 2.0, (err_kept, err_cal)  # measured: 20.0 % -> 0.09 %
 
 
-@pytest.mark.parametrize("path", [dict(resplit_walls=True, ceiling_rescue=True),
-                                  dict(resplit_walls=False)], ids=["resplit", "labels"])
-def test_a_photo_that_shows_no_floor_gets_its_walls_from_the_ceiling(tmp_path, path):
-    """One corner photo's floor is cut off (labelled as the walls above it, as in a wide
-    photo): with ``ceiling_fill="photos"`` (the default) its walls come from its wall-ceiling
-    boundary at the ceiling height the other photos measure; without, it is skipped."""
+def _first_photo_without_floor(tmp_path, start: float):
+    """The level square-room fixture whose first photo lost its floor right of ``start``
+    (a fraction of the width): each column's floor takes the label of the wall above it."""
     from griha.geometry.boundary import FLOOR
     from griha.io import read_layout_png, write_layout_png
 
@@ -306,13 +303,22 @@ def test_a_photo_that_shows_no_floor_gets_its_walls_from_the_ceiling(tmp_path, p
     root = write_fixture_capture(tmp_path / "cap", square_room(), **wide, pitch=0.0)
     first = read_capture(root).frames[0]
     lab = read_layout_png(root / first.layout)
-    for u in range(lab.shape[1]):  # each column's floor takes the label of the wall above it
+    for u in range(int(start * lab.shape[1]), lab.shape[1]):
         col = lab[:, u]
         floor = np.flatnonzero(col == FLOOR)
         if len(floor):
             col[floor] = col[floor[0] - 1]
     write_layout_png(root / first.layout, lab)
-    capture = read_capture(root)
+    return root, first, read_capture(root)
+
+
+@pytest.mark.parametrize("path", [dict(resplit_walls=True, ceiling_rescue=True),
+                                  dict(resplit_walls=False)], ids=["resplit", "labels"])
+def test_a_photo_that_shows_no_floor_gets_its_walls_from_the_ceiling(tmp_path, path):
+    """One corner photo's floor is cut off (labelled as the walls above it, as in a wide
+    photo): with ``ceiling_fill="photos"`` (the default) its walls come from its wall-ceiling
+    boundary at the ceiling height the other photos measure; without, it is skipped."""
+    root, first, capture = _first_photo_without_floor(tmp_path, 0.0)
     runs = {on: make_plan(capture, options=PlanOptions(**path,
                                                        ceiling_fill="photos" if on else "off"))
             for on in (False, True)}
@@ -348,20 +354,7 @@ def test_ceiling_refine_keeps_exact_inputs_exact(square, tmp_path):
 def test_column_fill_on_trusted_labels_adds_ceiling_points_on_the_walls(tmp_path):
     """``ceiling_fill="columns"`` with per-label segments: a photo whose right half lost its
     floor keeps its floor segments and gains ceiling points there; the room stays exact."""
-    from griha.geometry.boundary import FLOOR
-    from griha.io import read_layout_png, write_layout_png
-
-    wide = {"width": 160, "height": 120, "focal": 80.0}
-    root = write_fixture_capture(tmp_path / "cap", square_room(), **wide, pitch=0.0)
-    first = read_capture(root).frames[0]
-    lab = read_layout_png(root / first.layout)
-    for u in range(lab.shape[1] // 2, lab.shape[1]):
-        col = lab[:, u]
-        floor = np.flatnonzero(col == FLOOR)
-        if len(floor):
-            col[floor] = col[floor[0] - 1]
-    write_layout_png(root / first.layout, lab)
-    capture = read_capture(root)
+    root, first, capture = _first_photo_without_floor(tmp_path, 0.5)
     res = make_plan(capture, options=PlanOptions(resplit_walls=False, ceiling_fill="columns"))
     o = res.observations[first.id]
     assert o.ceiling_only > 30 and o.ceiling_height == pytest.approx(2.8, abs=0.05)
