@@ -9,10 +9,12 @@ variant from the captures' own depth, layout and door boxes, and scores it again
 - ``paper``: the paper's method (Algorithm 1 per photo, global regularisation, Algorithms 2-3);
 - ``paper-noalign``: the same without Algorithms 2-3;
 - ``floorplane``: ours with the capture's ``floor_y`` and the floor height self-calibrated per
-  room from the photos' disagreement about the walls (no depth read at all; the default);
+  photo from the photos' disagreement about the walls and about the storey's ceiling height
+  (no depth read at all; the default, which for true layouts includes ``ceiling_level``);
+- ``floorplane-noceiling``: the same from the walls alone (``PlanOptions(ceiling_level=False)``);
+- ``floorplane-tiltcal`` / ``-tiltcal-noceiling``: the calibration also models each photo's
+  tilt, yaw and position errors (``floor_tilt=True``), with and without the ceiling;
 - ``floorplane-nocal``: the same with ``floor_y`` as it is (no calibration; an ablation);
-- ``floorplane-tiltcal``: the calibration also models each photo's tilt, yaw and position
-  errors (``PlanOptions(floor_tilt=True)``);
 - ``floorplane-depthfloor``: ours with the floor re-estimated per room from depth;
 - ``floorplane-depthfloor-nolocal``: the same without local regularisation (free wall lines,
   no yaw correction; an ablation).
@@ -45,8 +47,10 @@ VARIANTS = {
     "paper": ("paper", {}),
     "paper-noalign": ("paper", {"boundary": False}),
     "floorplane": ("floorplane", {}),
-    "floorplane-nocal": ("floorplane", {"floor": "capture"}),
+    "floorplane-noceiling": ("floorplane", {"ceiling_level": False}),
     "floorplane-tiltcal": ("floorplane", {"floor_tilt": True}),
+    "floorplane-tiltcal-noceiling": ("floorplane", {"floor_tilt": True, "ceiling_level": False}),
+    "floorplane-nocal": ("floorplane", {"floor": "capture"}),
     "floorplane-depthfloor": ("floorplane", {"floor": "depth"}),
     "floorplane-depthfloor-nolocal": ("floorplane", {"floor": "depth", "local": False}),
 }

@@ -40,6 +40,7 @@ from griha.geometry.ceiling import (
     fill_from_ceiling,
     intersect_unit_ceiling,
     pair_by_azimuth,
+    photo_ceiling_height,
     rescue_hidden_floor,
     room_ceiling_height,
 )
@@ -52,7 +53,7 @@ from griha.geometry.doors import (
 )
 from griha.geometry.floorcal import FloorCalibration, calibrate_floors, scale_segments
 from griha.geometry.lines import Line
-from griha.geometry.manhattan import dominant_direction
+from griha.geometry.manhattan import dominant_direction, to_manhattan
 from griha.geometry.polygons import (
     align_to_boundary,
     ensure_ccw,
@@ -156,9 +157,17 @@ class PlanOptions:
             grows with the path walked plus a per-room departure (see
             :mod:`griha.geometry.floorcal`); False: one independent offset per room.
         floor_tilt: ``"calibrate"``: also model each photo's own tilt, yaw (0.4 degree prior)
-            and position (1.5 cm prior) errors. Better on the synthetic benchmark (where the
-            pose jitter's tilt is the main error left), but it leaves each room little evidence
-            of its own, so offsets follow the capture's trend; off by default.
+            and position (1.5 cm prior) errors (the pose jitter's tilt moves far walls most).
+            Off by default: the per-photo terms mimic a room-wide height error well enough
+            that a room's own photos no longer measure one (a single room 12 cm off, or one
+            room of three after a 10 cm jump of the tracking, is left uncorrected,
+            ``tests/geometry/test_floorcal.py``), although on the synthetic benchmark, whose
+            jitter is small and whose drift is smooth, it is better: with true layouts, heavy
+            clutter and default pose noise (``eval/backend.py``, 20 captures per preset,
+            seeds 1000-1009 and 2000-2009, one-off runs) area MAPE 2.40 / 2.10 / 2.22 %
+            (classrooms / offices / labs) with neither it nor ``ceiling_level``, 1.97 / 1.66
+            / 2.28 % with it, 1.77 / 2.09 / 1.89 % with ``ceiling_level``, 1.55 / 1.52 /
+            1.77 % with both.
         yaw_correction: floor-plane with ``local``: remove one common yaw error per room
             (``"room"``, default: drift turns a room's photos alike, and one photo's far walls
             give noisy directions), each photo's own (``"photo"``) or none.
@@ -233,6 +242,17 @@ class PlanOptions:
         ceiling_passes: ``ceiling_refine``: passes in all, the first one included (each
             later one re-measures the ceiling height with the heights the one before
             calibrated).
+        ceiling_level: floor-plane with the floor calibration: each photo's floor/ceiling
+            pairs measure the ceiling's height above the floor with the photo's camera
+            height, and the calibration holds every photo to one ceiling height for the
+            storey (``ceilings`` of :func:`griha.geometry.floorcal.calibrate_floors`), which
+            measures the vertical drift between rooms. None: on for oracle layouts, off for
+            model layouts (whose wall-floor boundary stops at furniture, so the pairs measure
+            the ceiling too low by 0.1-0.3 m, ``results/ceiling_height*.md``).
+        ceiling_sigma: ``ceiling_level``: metres, the scatter of the photos' ceiling
+            heights about the storey's that their tilt does not explain.
+        ceiling_tilt: ``ceiling_level`` without ``floor_tilt``: radians, the poses' tilt
+            jitter, which moves each photo's ceiling height by its tilt derivatives times it.
     """
 
     local: bool = True
@@ -263,6 +283,9 @@ class PlanOptions:
     ceiling_fill: Literal["off", "photos", "columns"] = "photos"
     ceiling_refine: bool = False
     ceiling_passes: int = 2
+    ceiling_level: bool | None = None
+    ceiling_sigma: float = 0.015
+    ceiling_tilt: float = 0.005
     upright: bool = True
 
     def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
@@ -280,6 +303,8 @@ class PlanOptions:
             if self.wall_support is None else self.wall_support,
             ceiling_rescue=(layout == "model") if self.ceiling_rescue is None
             else self.ceiling_rescue,
+            ceiling_level=(layout != "model") if self.ceiling_level is None
+            else self.ceiling_level,
         )
 
 
@@ -328,6 +353,11 @@ class FrameObservation:
             ``ceiling_refine``).
         ceiling_only: floor-plane: boundary points taken from the wall-ceiling boundary in
             columns that show no wall-floor boundary (``ceiling_fill``).
+        ceiling_measured: floor-plane with ``ceiling_level``: the ceiling's height above the
+            floor from this photo's own floor/ceiling pairs with its ``height`` and its
+            derivatives for the photo's tilt, ``(T, dT/dt_1, dT/dt_2)`` (metres, metres per
+            radian, see :func:`griha.geometry.ceiling.photo_ceiling_height`; None: too few
+            pairs).
         warnings: problems with this photo.
     """
 
@@ -341,6 +371,7 @@ class FrameObservation:
     hidden_floor: float = float("nan")
     ceiling_height: float | None = None
     ceiling_only: int = 0
+    ceiling_measured: tuple[float, float, float] | None = None
     warnings: list[str] = field(default_factory=list)
 
     @property
@@ -706,6 +737,13 @@ def observe_frames(
                 except ValueError as exc:
                     o.warnings.append(f"{f.id}: no corner found ({exc}); photo skipped")
         obs[f.id] = o
+    if method == "floorplane" and options.ceiling_level:
+        # before any ceiling fill or rescue: pairs of the photos' own wall-floor boundaries
+        _, unit, _, _ = _room_ceilings(obs, inputs, {fid: o.points for fid, o in obs.items()})
+        for fid, u in unit.items():
+            o = obs[fid]
+            t = o.frame.pose.t
+            o.ceiling_measured = photo_ceiling_height((t[0], -t[2]), o.points, u, o.height)
     if method == "floorplane" and not options.resplit_walls and options.ceiling_fill != "off":
         _fill_labels_from_ceiling(obs, inputs, options)
     if method == "floorplane" and options.resplit_walls and any(o.segments for o in obs.values()):
@@ -763,7 +801,8 @@ def _point_sigma(xy: NDArray[np.float64], cam: NDArray[np.float64]) -> NDArray[n
 
 def _room_ceilings(
     obs: dict[str, FrameObservation], inputs: Inputs, floor_points: dict[str, NDArray],
-) -> tuple[dict[str, tuple[NDArray, NDArray]], dict[str, NDArray], dict[str, float | None]]:
+) -> tuple[dict[str, tuple[NDArray, NDArray]], dict[str, NDArray], dict[str, float | None],
+           dict[str, NDArray]]:
     """Each photo's wall-ceiling boundary and each room's ceiling height from the pairs.
 
     Args:
@@ -772,15 +811,17 @@ def _room_ceilings(
         floor_points: frame id -> (N, 2) the photo's floor boundary in the plan, metres.
 
     Returns:
-        ``(ceiling, unit, heights)``: frame id -> ``(uv, xy)`` of its wall-ceiling boundary
-        pixels and their plan points on the plane 1 m above the camera; frame id -> (N,) the
-        unit-ceiling distance paired with each floor point (NaN: unpaired; photos with floor
-        points only); room -> its ceiling height above the floor (metres; None when too few
-        pairs), see :mod:`griha.geometry.ceiling`.
+        ``(ceiling, unit, heights, per_frame)``: frame id -> ``(uv, xy)`` of its
+        wall-ceiling boundary pixels and their plan points on the plane 1 m above the camera;
+        frame id -> (N,) the unit-ceiling distance paired with each floor point (NaN:
+        unpaired; photos with floor points only); room -> its ceiling height above the floor
+        (metres; None when too few pairs), see :mod:`griha.geometry.ceiling`; frame id -> (N,)
+        the ceiling heights its pairs measure (metres, NaN: unpaired).
     """
     ceiling: dict[str, tuple[NDArray, NDArray]] = {}
     unit: dict[str, NDArray] = {}
     per_room: dict[str, list[NDArray[np.float64]]] = {}
+    per_frame: dict[str, NDArray[np.float64]] = {}
     for fid, o in obs.items():
         f = o.frame
         per_room.setdefault(f.room, [])
@@ -795,10 +836,11 @@ def _room_ceilings(
         cam = np.array([f.pose.t[0], -f.pose.t[2]])
         with np.errstate(invalid="ignore", divide="ignore"):
             unit[fid] = pair_by_azimuth(cam, xy, cxy[ok])
-            per_room[f.room].append(o.height + np.linalg.norm(xy - cam, axis=1) / unit[fid])
+            per_frame[fid] = o.height + np.linalg.norm(xy - cam, axis=1) / unit[fid]
+            per_room[f.room].append(per_frame[fid])
     heights = {room: room_ceiling_height(np.concatenate(v)) if v else None
                for room, v in per_room.items()}
-    return ceiling, unit, heights
+    return ceiling, unit, heights, per_frame
 
 
 def _walls_from_ceiling_only(o: FrameObservation) -> None:
@@ -823,7 +865,8 @@ def _rescue_hidden_floor(
     height above its floor (metres; None when too few pairs), see
     :mod:`griha.geometry.ceiling`.
     """
-    ceiling, unit, heights = _room_ceilings(obs, inputs, {fid: p[0] for fid, p in polys.items()})
+    ceiling, unit, heights, _ = _room_ceilings(obs, inputs,
+                                               {fid: p[0] for fid, p in polys.items()})
     for fid, (_, cxy) in ceiling.items():
         o = obs[fid]
         height = o.ceiling_height = heights[o.frame.room]
@@ -859,7 +902,8 @@ def _fill_labels_from_ceiling(
     if options.ceiling_fill == "photos" and all(o.segments for o in obs.values()
                                                 if o.height is not None):
         return  # nothing to fill: skip the ceiling boundaries of every photo
-    ceiling, _, heights = _room_ceilings(obs, inputs, {fid: o.points for fid, o in obs.items()})
+    ceiling, _, heights, _ = _room_ceilings(obs, inputs,
+                                            {fid: o.points for fid, o in obs.items()})
     for fid, (uv, cxy) in ceiling.items():
         o = obs[fid]
         f = o.frame
@@ -1064,8 +1108,12 @@ def solve_rooms(
         if calibrate_floor:
             heights = {o.frame.id: o.height for o in obs.values() if o.height is not None}
             with_segs = {r: sg for r, sg in room_segs.items() if sg}
+            ceilings = ({o.frame.id: (o.ceiling_measured[0], *to_manhattan(
+                o.ceiling_measured[1:], theta)) for o in obs.values()
+                if o.ceiling_measured is not None} if options.ceiling_level else None)
             offsets, floor_cals = calibrate_floors(
-                with_segs, heights, theta,
+                with_segs, heights, theta, ceilings=ceilings,
+                ceiling_sigma=options.ceiling_sigma, ceiling_tilt=options.ceiling_tilt,
                 path=path_lengths(capture) if options.floor_trend else None,
                 max_std=options.floor_max_std, support=options.wall_support,
                 **({"prior_tilt": 0.007, "prior_shift": 0.015} if options.floor_tilt else {}),

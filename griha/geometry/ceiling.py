@@ -47,6 +47,7 @@ __all__ = [
     "intersect_unit_ceiling",
     "pair_by_azimuth",
     "room_ceiling_height",
+    "photo_ceiling_height",
     "rescue_hidden_floor",
     "fill_from_ceiling",
 ]
@@ -276,3 +277,53 @@ def fill_from_ceiling(
     new = np.concatenate([np.zeros(len(fl), dtype=bool), np.ones(int(keep.sum()), dtype=bool)])
     order = np.argsort(-np.concatenate([af, ac[keep]]), kind="stable")
     return xy[order], new[order]
+
+
+def photo_ceiling_height(
+    camera: ArrayLike, floor_xy: ArrayLike, unit: ArrayLike, height: float, *,
+    window: float = 0.05, min_pairs: int = 20,
+) -> tuple[float, float, float] | None:
+    """One photo's ceiling height above the floor and its sensitivity to the photo's tilt.
+
+    Each floor point paired with a wall-ceiling point at the same azimuth measures
+    ``T = h + d_f / d_c`` (module docstring); the photo's ``T`` is the mode of its pairs
+    (:func:`room_ceiling_height`). Pitching a ray down by ``e`` radians in its vertical plane
+    moves its floor point in by ``(D**2 + h**2) / h * e`` and its unit-ceiling distance out
+    by ``(1 + d_c**2) * e``, so
+
+        dT/de = -(T - h) / D * ((D**2 + h**2) / h + (D**2 + (T - h)**2) / (T - h))
+
+    at plan distance ``D``. A tilt ``(t_1, t_2)`` about the plan's axes pitches the ray in
+    direction ``v`` by ``e = (-v_y t_1 + v_x t_2) / |v|``; the derivatives are the mean over
+    the pairs within ``window`` of the mode.
+
+    Args:
+        camera: (2,) the camera's plan position, metres.
+        floor_xy: (N, 2) the photo's floor boundary points, plan metres.
+        unit: (N,) each point's paired unit-ceiling distance (NaN: unpaired), metres.
+        height: the camera's height above the floor used for ``floor_xy``, metres.
+        window: metres; pairs this close to the mode give the derivatives.
+        min_pairs: fewer pairs give None.
+
+    Returns:
+        ``(T, dT/dt_1, dT/dt_2)`` (metres, metres per radian), or None.
+
+    >>> t, j1, j2 = photo_ceiling_height([0, 0], [[0, 4.0]] * 30, [2.0] * 30, 1.5)
+    >>> round(t, 3), round(j1, 2), abs(j2)  # -(2 / 4) * (18.25 / 1.5 + 20 / 2) * -1
+    (3.5, 11.08, 0.0)
+    """
+    cam = np.asarray(camera, dtype=np.float64).reshape(2)
+    v = np.asarray(floor_xy, dtype=np.float64).reshape(-1, 2) - cam
+    u = np.asarray(unit, dtype=np.float64).ravel()
+    d = np.linalg.norm(v, axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t_col = height + d / u
+    t = room_ceiling_height(t_col, min_pairs=min_pairs)
+    if t is None or t <= height:
+        return None
+    near = np.isfinite(t_col) & (np.abs(t_col - t) <= window) & (d > 1e-6)
+    if not near.any():
+        return None
+    dn, vn, c = d[near], v[near], t - height
+    de = -c / dn * ((dn**2 + height**2) / height + (dn**2 + c**2) / c)
+    return float(t), float(np.mean(de * -vn[:, 1] / dn)), float(np.mean(de * vn[:, 0] / dn))

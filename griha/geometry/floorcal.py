@@ -32,6 +32,20 @@ the capture's trend; a capture with little evidence at all keeps ``floor_y`` (``
 With one room (or ``path`` None) the model is one offset per room. After each solve, the walls
 are regrouped with the corrected heights (:func:`~griha.geometry.walls.fit_room_rectangle`) and
 solved again.
+
+The ceiling levels the photos too (``ceilings``, optional). A photo that shows a wall's foot and
+its top edge at the same azimuth measures the ceiling's height above the floor as ``T_k``
+(:mod:`griha.geometry.ceiling`) with its own camera height ``h``; with the floor raised by
+``delta`` that becomes ``T_k (h - delta) / h``, so
+
+    T_k = T + delta_k * b,    b = T_k / h
+
+with ``T`` the storey's ceiling height, one unknown eliminated like a wall offset. The walls
+only tell photos apart that see the same wall from different distance-to-height ratios; the
+ceiling ties every photo of every room to the same plane, so the drift between rooms is
+measured instead of following the trend's prior. It assumes one ceiling height for the storey
+(rooms that differ are down-weighted by the Huber weights) and wall feet that the boundary
+really shows: learned boundaries that stop at furniture measure ``T_k`` too low.
 """
 
 from __future__ import annotations
@@ -178,6 +192,9 @@ def calibrate_floors(
     min_sigma: float = 0.005,
     rounds: int = 3,
     support: str = "points",
+    ceilings: dict[str, float] | None = None,
+    ceiling_sigma: float = 0.015,
+    ceiling_tilt: float = 0.005,
 ) -> tuple[dict[str, float], dict[str, FloorCalibration]]:
     """Estimate per-photo floor offsets from the photos' disagreement about their rooms' walls.
 
@@ -210,6 +227,17 @@ def calibrate_floors(
         support: how each side's wall is chosen among the segments when the walls are
             grouped (``fit_room_rectangle``'s ``support``): use the rule of the final room
             fit, ``"consensus"`` for learned layouts.
+        ceilings: per frame id ``(T, dT/dt_1, dT/dt_2)``: the ceiling's height above the
+            floor that the photo measures with its height in ``heights`` (metres; see the
+            module docstring) and its derivatives for the photo's tilt about the plan's two
+            axes (metres per radian, the tilt terms' convention); None or frames absent: the
+            walls alone. Frames of rooms without wall rows are not used.
+        ceiling_sigma: metres, the scatter of the photos' ceiling heights about the storey's
+            that tilt does not explain (rooms' ceilings differing by a centimetre or two);
+            its Huber scale is twice the row's standard deviation.
+        ceiling_tilt: radians, the pose's tilt jitter, which moves a photo's ceiling height
+            by its derivatives times it (added to ``ceiling_sigma`` in quadrature unless
+            ``prior_tilt`` models each photo's tilt).
 
     Returns:
         ``(offsets, calibrations)``: per frame id the floor offset to apply (metres; frames of
@@ -239,6 +267,27 @@ def calibrate_floors(
             n_walls += 4
         if not rows:
             break
+        n_wall_rows = len(rows)
+        if ceilings:
+            # one group: the storey's ceiling height, eliminated like a wall offset
+            with_rows = {x[1] for x in rows}
+            for r, room in enumerate(names):
+                if r not in with_rows:
+                    continue
+                for fid in sorted({seg.frame for seg in rooms[room]}):
+                    t_k, j1, j2 = ceilings.get(fid, (np.nan, 0.0, 0.0))
+                    if np.isfinite(t_k) and heights.get(fid, 0.0) > 0:
+                        rows.append((n_walls, r, fid, float(t_k), float(t_k) / heights[fid],
+                                     0, 1.0, 0.0, float(j1), float(j2)))
+            if len(rows) - n_wall_rows >= 2:
+                n_walls += 1
+            else:
+                del rows[n_wall_rows:]
+        is_ceil = np.arange(len(rows)) >= n_wall_rows
+        wall = ~is_ceil
+        # with per-photo terms or the ceiling, a room's own evidence is what the data tell about
+        # its departure from the trend with all other terms marginalised
+        marginal = prior_tilt > 0 or prior_shift > 0 or bool(is_ceil.any())
         g = np.array([x[0] for x in rows])
         room_of = np.array([x[1] for x in rows])
         o = np.array([x[3] for x in rows])
@@ -253,12 +302,13 @@ def calibrate_floors(
         X[np.arange(len(rows)), 2 + room_of] = a
         prior = np.array([prior_offset, prior_rate] + [prior_room] * n_r) if trend else \
             np.array([1e-6, 1e-6] + [1.0] * n_r)  # one free offset per room
-        if slide:
+        if slide:  # horizontal slides move walls, not the ceiling's height
             sp_all = np.array([path.get(x[2], 0.0) for x in rows])  # type: ignore[union-attr]
             s_mean = np.bincount(room_of, sp_all, n_r) / np.maximum(np.bincount(room_of, None,
                                                                                  n_r), 1)
             coord = np.array([x[5] for x in rows])
-            X[np.arange(len(rows)), 2 + n_r + 2 * room_of + coord] = sp_all - s_mean[room_of]
+            X[np.arange(len(rows)), 2 + n_r + 2 * room_of + coord] = np.where(
+                is_ceil, 0.0, sp_all - s_mean[room_of])
             prior = np.concatenate([prior, np.full(2 * n_r, prior_slide)])
         base = np.array([x[6] for x in rows])
         if prior_tilt > 0:  # per photo: yaw and tilt errors (radians)
@@ -274,40 +324,44 @@ def calibrate_floors(
             col = {f: k for k, f in enumerate(fids)}
             T = np.zeros((len(rows), 2 * len(fids)))
             for i, x in enumerate(rows):
-                T[i, 2 * col[x[2]] + x[5]] = 1.0
+                T[i, 2 * col[x[2]] + x[5]] = 0.0 if is_ceil[i] else 1.0
             X = np.concatenate([X, T], 1)
             prior = np.concatenate([prior, np.full(2 * len(fids), prior_shift)])
+        # the ceiling rows' variance: the storey's ceiling, plus the tilt jitter where it is
+        # not modelled
+        jt2 = np.array([x[8] ** 2 + x[9] ** 2 for x in rows])
+        c_var = ceiling_sigma**2 + (0.0 if prior_tilt > 0 else ceiling_tilt**2) * jt2
         wts = base.copy()
         sigma = min_sigma
         pr = prior.copy()
         for _ in range(10):
             Xc, oc = _centre(X, g, wts, n_walls), _centre(o, g, wts, n_walls)
-            H = (Xc * wts[:, None]).T @ Xc / sigma**2 + np.diag(1.0 / pr**2)
-            theta_hat = np.linalg.solve(H, (Xc * wts[:, None]).T @ oc / sigma**2)
+            iv = wts / np.where(is_ceil, c_var, sigma**2)  # inverse variances
+            H = (Xc * iv[:, None]).T @ Xc + np.diag(1.0 / pr**2)
+            theta_hat = np.linalg.solve(H, (Xc * iv[:, None]).T @ oc)
             res = oc - Xc @ theta_hat
             if trend:
                 # a room far off the trend (a jump of the tracking) is let go (Cauchy), if its
                 # own photos measure its offset well
                 u = theta_hat[2:2 + n_r]
                 strong = own_strong
-                if not (prior_tilt > 0 or prior_shift > 0):  # own standard errors, as below
-                    sxx = np.array([np.sum(wts[room_of == r] * _centre(
-                        a[room_of == r], g[room_of == r], wts[room_of == r], n_walls) ** 2)
-                        for r in range(n_r)])
+                if not marginal:  # own standard errors, as below
+                    sxx = np.array([np.sum(wts[mr] * _centre(a[mr], g[mr], wts[mr], n_walls) ** 2)
+                                    for mr in (wall & (room_of == r) for r in range(n_r))])
                     strong = sigma / np.sqrt(np.maximum(sxx, 1e-12)) <= release_std
                 pr[2:2 + n_r] = np.where(
                     strong, prior_room * np.sqrt(1.0 + (u / (2.0 * prior_room)) ** 2),
                     prior_room)
-            wts = base * np.where(np.abs(res) <= huber, 1.0,
-                                  huber / np.maximum(np.abs(res), 1e-12))
-            dof = max(float(base.sum()) - len(set(g.tolist())) - 1, 1.0)
-            sigma = max(float(np.sqrt(np.sum(wts * res**2) / dof)), min_sigma)
+            hub = np.where(is_ceil, 2.0 * np.sqrt(c_var), huber)
+            wts = base * np.where(np.abs(res) <= hub, 1.0, hub / np.maximum(np.abs(res), 1e-12))
+            dof = max(float(base[wall].sum()) - len(set(g[wall].tolist())) - 1, 1.0)
+            sigma = max(float(np.sqrt(np.sum(wts[wall] * res[wall]**2) / dof)), min_sigma)
         cov = np.linalg.inv(H)
         new: dict[str, float] = {}
         for r, room in enumerate(names):
             if room in failed:
                 continue
-            m = room_of == r
+            m = (room_of == r) & ~is_ceil  # the room's own estimate: its walls alone
             fids = sorted({x[2] for x, k in zip(rows, m, strict=True) if k})
             fids = sorted({seg.frame for seg in rooms[room]} | set(fids))
             walls = len(set(g[m].tolist()))
@@ -324,7 +378,7 @@ def calibrate_floors(
                 do = _centre(o[m], g[m], wts[m], n_walls)
                 sxx = float(np.sum(wts[m] * da * da))
                 own = float(np.sum(wts[m] * da * do) / sxx) if sxx > 1e-12 else np.nan
-                if prior_tilt > 0 or prior_shift > 0:
+                if marginal:
                     info = 1.0 / cov[2 + r, 2 + r] - 1.0 / pr[2 + r] ** 2
                     own_std = 1.0 / np.sqrt(info) if info > 1e-9 and sxx > 1e-12 else np.inf
                 else:

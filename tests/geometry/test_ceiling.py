@@ -10,6 +10,7 @@ from griha.geometry.ceiling import (
     fill_from_ceiling,
     intersect_unit_ceiling,
     pair_by_azimuth,
+    photo_ceiling_height,
     rescue_hidden_floor,
     room_ceiling_height,
 )
@@ -59,6 +60,30 @@ def test_pairs_measure_the_ceiling_height_above_the_floor():
     heights = 1.5 + np.linalg.norm(xy - CAM, axis=1) / dc
     # pixel edges (half a pixel) are the only error: the ceiling height to 2 %
     assert room_ceiling_height(heights) == pytest.approx(2.9, rel=0.02)
+
+
+def test_a_photo_measures_the_ceiling_and_how_its_tilt_moves_it():
+    """The derivatives against re-intersecting the same photo's rays with its pose pitched."""
+    lab, q = _photo()
+    d = np.array([6.0, 4.0]) - CAM
+    yaw = float(np.arctan2(-d[0], d[1]))
+
+    def measure(pitch):  # the reported pose pitched up by ``pitch``; the photo unchanged
+        qq = quat_from_yaw_pitch_roll(yaw, pitch, 0.0)
+        xy, ok = intersect_floor(floor_upper_boundary(lab), K, T_WORLD, qq, 0.0)
+        cxy, cok = intersect_unit_ceiling(ceiling_lower_boundary(lab), K, T_WORLD, qq)
+        return photo_ceiling_height(CAM, xy[ok], pair_by_azimuth(CAM, xy[ok], cxy[cok]), 1.5)
+
+    t, j1, j2 = measure(0.0)
+    assert t == pytest.approx(2.9, abs=0.01)
+    for pitch in (0.003, -0.003):
+        # pitched up by p: every ray's tilt e = -p in its azimuth, i.e. the tilt vector
+        # -p * (-d_y, d_x) / |d| about the plan's axes
+        tilt = -pitch * np.array([-d[1], d[0]]) / np.linalg.norm(d)
+        moved = measure(pitch)[0] - t  # measured: +-0.0256 m, predicted +-0.0257 m
+        assert abs(moved) > 0.02
+        assert moved == pytest.approx(j1 * tilt[0] + j2 * tilt[1], rel=0.05)
+    assert photo_ceiling_height(CAM, np.zeros((0, 2)), np.zeros(0), 1.5) is None
 
 
 def test_hidden_boundary_is_moved_out_to_the_wall_and_visible_boundary_is_kept():

@@ -142,3 +142,35 @@ def test_consensus_support_keeps_a_desk_edge_out_of_the_calibration():
     _, by_photos = calibrate_floors({"r": segs}, heights, 0.0, support="consensus")
     assert by_photos["r"].applied and by_photos["r"].offset == pytest.approx(0.05, abs=1e-3)
     assert abs(by_points["r"].offset - 0.05) > 0.005
+
+
+#: a wide lens, held almost level: every corner photo shows the wall-floor and the wall-ceiling
+#: boundary
+WIDE_LEVEL = {"width": 160, "height": 120, "focal": 80.0, "pitch": -0.1}
+
+
+@pytest.mark.parametrize("protocol", ["symmetric", "varied"])
+def test_the_ceiling_measures_a_drifted_room(tmp_path, protocol):
+    """Room b's cameras 10 cm too high: its photos measure a ceiling 2.8 * 1.6 / 1.5 m high.
+
+    One ceiling height for the storey ties b to rooms a and c even where the walls give no
+    evidence (the symmetric protocol); the fixture's poses have no tilt jitter.
+    """
+    kw = VARIED if protocol == "varied" else {}
+    root = write_fixture_capture(tmp_path / "cap", l_building(), **WIDE_LEVEL, **kw,
+                                 height_error={"b": 0.1})
+    capture = read_capture(root)
+    gt = read_plan(root / "ground_truth.json")
+    walls = make_plan(capture, options=PlanOptions(ceiling_level=False))
+    level = make_plan(capture, options=PlanOptions(ceiling_tilt=0.0))  # on for true layouts
+    seen = {room: [o.ceiling_measured[0] for o in level.observations.values()
+                   if o.frame.room == room and o.ceiling_measured is not None] for room in "abc"}
+    assert all(len(t) >= 2 for t in seen.values())
+    assert seen["a"] + seen["c"] == pytest.approx([2.8] * len(seen["a"] + seen["c"]), abs=0.01)
+    # 2.8 * (h + 0.1) / h: 2.987 m at the symmetric protocol's h = 1.5 m
+    assert all(2.95 < t < 3.05 for t in seen["b"])
+    by_id = {r.id: r.floor.offset for r in level.rooms}
+    assert by_id["b"] == pytest.approx(0.1, abs=0.015)
+    assert abs(by_id["a"]) < 0.015 and abs(by_id["c"]) < 0.015
+    # measured: 5.75 -> 1.90 % (symmetric), 3.53 -> 0.70 % (varied)
+    assert score_plan(level.plan, gt).area_mape < 2.0 < score_plan(walls.plan, gt).area_mape - 1
