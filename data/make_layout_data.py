@@ -1,12 +1,14 @@
 """Render the layout network's training captures with the synthetic world (``griha synth``).
 
-    python data/make_layout_data.py [--captures 20] [--out data/generated/layout_train]
+    python data/make_layout_data.py [--captures 20] [--out data/generated/layout_train] [--depth]
 
 Writes ``<out>/<preset>/<split>/s<seed>/`` for the presets classrooms, labs and offices:
 ``--captures`` training, ``--val`` validation and ``--test`` test captures per preset, 160x120,
 2 views per corner, clutter cycling none/light/heavy, device from the seed, 30 % L-shaped
-rooms, without depth maps. Seeds start at 7_000_000 (train), 7_100_000 (val) and 7_200_000
-(test), away from the synthetic benchmark's, so the benchmark's test split stays unseen.
+rooms, without depth maps (``--depth``: with them, for the hidden-boundary weights of
+``data.hidden_weight``, see :class:`griha.data.layout.LayoutDataset`). Seeds start at
+7_000_000 (train), 7_100_000 (val) and 7_200_000 (test), away from the synthetic benchmark's,
+so the benchmark's test split stays unseen.
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ def main() -> int:
     parser.add_argument("--val", type=int, default=3, help="validation captures per preset")
     parser.add_argument("--test", type=int, default=3, help="test captures per preset")
     parser.add_argument("--size", type=int, nargs=2, default=(160, 120), metavar=("W", "H"))
+    parser.add_argument("--depth", action="store_true", help="also write depth maps")
     args = parser.parse_args()
     griha = [sys.executable, "-m", "griha.cli", "synth"]
     splits = (("train", 7_000_000, args.captures), ("val", 7_100_000, args.val),
@@ -41,7 +44,7 @@ def main() -> int:
                 cmd = griha + [str(out), "--preset", preset, "--seed", str(seed),
                                "--clutter", CLUTTER[i % 3], "--width", str(args.size[0]),
                                "--height", str(args.size[1]), "--views-per-corner", "2",
-                               "--l-shaped", "0.3", "--no-depth"]
+                               "--l-shaped", "0.3"] + ([] if args.depth else ["--no-depth"])
                 subprocess.run(cmd, check=True)
     return 0
 

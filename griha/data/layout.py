@@ -32,6 +32,8 @@ __all__ = [
     "prepare_input",
 ]
 
+#: label-map bit that carries the hidden-boundary columns through the augmentation
+HIDDEN_BIT = 128
 IMAGE_MEAN = np.array([0.485, 0.456, 0.406], np.float32)
 IMAGE_STD = np.array([0.229, 0.224, 0.225], np.float32)
 
@@ -163,6 +165,12 @@ class LayoutDataset(Dataset):
         max_items: keep at most this many frames (evenly spaced), None: all.
         cache: keep the resized photos and label maps in memory (uint8).
         seed: base seed of the augmentation (mixed with torch's generator, so per epoch).
+        hidden_weight: > 0: in image columns whose wall-floor boundary furniture hides
+            (:func:`~griha.data.layout_targets.hidden_floor_columns`, from the frame's depth
+            map and, for synthetic captures, the true pose in ``synth.json``), the wall-floor
+            channel's pixels weigh ``1 + hidden_weight`` in the loss (``boundary_weight`` of
+            each item): the hidden boundary the empty-room target asks for, and the false
+            edge at the furniture's foot. Frames without a depth map get weight 1.
     """
 
     def __init__(
@@ -177,6 +185,7 @@ class LayoutDataset(Dataset):
         max_items: int | None = None,
         cache: bool = True,
         seed: int = 0,
+        hidden_weight: float = 0.0,
     ) -> None:
         from griha.io import read_capture
 
@@ -194,6 +203,8 @@ class LayoutDataset(Dataset):
         self.corner_sigma = corner_sigma
         self.min_area = min_area
         self.seed = seed
+        self.hidden_weight = float(hidden_weight)
+        self._true_poses: dict[Path, dict] = {}
         self.cache: dict[int, tuple[NDArray[np.uint8], NDArray[np.uint8]]] | None = (
             {} if cache else None
         )
@@ -215,11 +226,38 @@ class LayoutDataset(Dataset):
                 f"{image.shape[:2]} of frame {frame.id!r}"
             )
         h, w = self.input_size
+        hidden = self._hidden_columns(cap, frame, labels) if self.hidden_weight > 0 else None
         image = cv2.resize(image, (w, h), interpolation=cv2.INTER_AREA)
         labels = cv2.resize(labels, (w, h), interpolation=cv2.INTER_NEAREST)
+        if hidden is not None:
+            # carried through the geometric augmentation in the label map's top bit
+            cols = hidden[((np.arange(w) + 0.5) * len(hidden) / w).astype(int)]
+            labels = labels.copy()
+            labels[:, cols] |= HIDDEN_BIT
         if self.cache is not None:
             self.cache[index] = (image, labels)
         return image, labels
+
+    def _hidden_columns(self, cap, frame, labels: NDArray[np.uint8]) -> NDArray[np.bool_] | None:
+        """(W,) columns with hidden wall-floor boundary at the photo's size, or None."""
+        from griha.data.layout_targets import hidden_floor_columns
+        from griha.io import CaptureError
+        from griha.synth.capture import read_true_poses
+
+        if frame.depth is None or cap.floor_y is None:
+            return None
+        if cap.root not in self._true_poses:
+            try:
+                self._true_poses[cap.root] = read_true_poses(cap.root)
+            except CaptureError:  # not synthetic: the capture's own poses
+                self._true_poses[cap.root] = {}
+        p = self._true_poses[cap.root].get(frame.id)
+        t, q = (p["translation"], p["rotation"]) if p else (frame.pose.t, frame.pose.q)
+        depth = cap.load_depth(frame)
+        if depth.shape != labels.shape:
+            return None
+        return hidden_floor_columns(labels, depth, frame.intrinsics.K, np.asarray(q, float),
+                                    np.asarray(t, float), cap.floor_y)
 
     def __getitem__(self, index: int) -> dict[str, torch.Tensor]:
         image, labels = self._load(index)
@@ -228,9 +266,14 @@ class LayoutDataset(Dataset):
             draw = int(torch.randint(0, 2**31 - 1, ()).item())
             rng = np.random.default_rng([self.seed, index, draw])
             image, labels = self.augment(image, labels, rng)
+        hidden = labels >= HIDDEN_BIT
+        labels = labels & (HIDDEN_BIT - 1)
         t = layout_targets(labels, self.boundary_sigma, self.corner_sigma, self.min_area)
         x = prepare_input(image, self.input_size, self.lines)
+        weight = np.ones_like(t.boundaries)
+        weight[1][hidden] += self.hidden_weight  # channel 1: wall-floor
         return {
+            "boundary_weight": torch.from_numpy(weight),
             "image": torch.from_numpy(x),
             "rgb": torch.from_numpy(image.transpose(2, 0, 1).copy()),
             "boundary": torch.from_numpy(t.boundaries),
@@ -256,6 +299,7 @@ class LayoutDataModule(L.LightningDataModule):
         corner_sigma: see :class:`LayoutDataset`.
         cache: see :class:`LayoutDataset`.
         seed: augmentation seed.
+        hidden_weight: see :class:`LayoutDataset` (0: off).
     """
 
     def __init__(
@@ -274,12 +318,14 @@ class LayoutDataModule(L.LightningDataModule):
         corner_sigma: float = 2.0,
         cache: bool = True,
         seed: int = 0,
+        hidden_weight: float = 0.0,
     ) -> None:
         super().__init__()
         self.roots = list(roots)
         self.splits = tuple(splits)
         self.kw = dict(input_size=tuple(input_size), lines=lines, boundary_sigma=boundary_sigma,
-                       corner_sigma=corner_sigma, cache=cache, seed=seed)  # fmt: skip
+                       corner_sigma=corner_sigma, cache=cache, seed=seed,
+                       hidden_weight=hidden_weight)  # fmt: skip
         self.augment = Augment(**augment) if augment is not None else None
         self.batch_size = batch_size
         self.num_workers = num_workers

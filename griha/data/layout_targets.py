@@ -73,6 +73,7 @@ __all__ = [
     "room_type_from_surfaces",
     "visible_surfaces",
     "layout_targets",
+    "hidden_floor_columns",
     "relabel_walls_left_to_right",
     "export_targets",
 ]
@@ -408,6 +409,54 @@ def layout_targets(
         corner_maps=corner_heatmaps(corners, lab.shape, corner_sigma),
         room_type=room_type(lab, min_area),
     )
+
+
+def hidden_floor_columns(
+    labels: NDArray[np.integer],
+    depth: NDArray[np.floating],
+    K: NDArray[np.floating],
+    rotation: NDArray[np.floating],
+    centre: NDArray[np.floating],
+    floor_y: float,
+    tolerance: float = 0.05,
+) -> NDArray[np.bool_]:
+    """Image columns whose wall-floor boundary is hidden (furniture in front of the wall's foot).
+
+    The label map is the empty room's; the depth map is what the photo shows. In each column,
+    the floor pixel just below the topmost wall-floor boundary is hidden when the photo's depth
+    there is more than ``tolerance`` (relative) shorter than the floor plane's, the ray
+    intersected with the floor at ``floor_y`` (world Y) through the pose.
+
+    Args:
+        labels: (H, W) contract label map (empty room).
+        depth: (H, W) Z depth in metres of the same photo, 0 where unknown (never hidden).
+        K: (3, 3) intrinsics.
+        rotation: (4,) camera-to-world quaternion.
+        centre: (3,) camera centre, world metres.
+        floor_y: world Y of the floor, metres.
+        tolerance: relative depth shortfall that counts as hidden.
+
+    Returns:
+        (W,) bool, True where the column's wall-floor boundary is hidden.
+    """
+    from griha.geometry.camera import pixel_rays_world
+
+    lab = _check_labels(labels)
+    h, w = lab.shape
+    if np.shape(depth) != (h, w):
+        raise ValueError(f"depth map {np.shape(depth)} and label map {(h, w)} differ in size")
+    is_floor = lab == FLOOR
+    below_wall = np.zeros_like(is_floor)
+    below_wall[1:] = is_floor[1:] & (lab[:-1] >= FIRST_WALL)
+    has = below_wall.any(axis=0)
+    v = np.argmax(below_wall, axis=0)  # the topmost boundary floor pixel of each column
+    u = np.arange(w)
+    rays = pixel_rays_world(np.stack([u, v], 1).astype(np.float64), K, rotation)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        z_floor = (floor_y - float(np.asarray(centre)[1])) / rays[:, 1]  # Z depth of the floor
+    d = np.asarray(depth, dtype=np.float64)[v, u]
+    ok = has & (d > 0) & np.isfinite(z_floor) & (z_floor > 0)
+    return ok & (d < (1.0 - tolerance) * np.where(ok, z_floor, 0.0))
 
 
 def export_targets(

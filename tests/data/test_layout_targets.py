@@ -4,6 +4,7 @@ import json
 
 import numpy as np
 import pytest
+import torch
 
 from griha.data.layout_box import box_room_labels, write_box_capture
 from griha.data.layout_targets import (
@@ -153,3 +154,55 @@ def test_crop_augmentation_stretches_a_window_back_to_the_input_size():
     assert len(seen) > 3                      # the window moves: the wall edge lands anywhere
     off = Augment(flip=0.0, rotate_deg=0.0, gamma=1.0, jitter=0.0)
     np.testing.assert_array_equal(off(image, labels, np.random.default_rng(0))[1], labels)
+
+
+def test_hidden_floor_columns_find_furniture_in_front_of_the_walls_foot():
+    """A level camera 1.5 m above the floor facing a wall 4 m away; a box 1 m in front of the
+    wall's foot in the right half of the photo (depth 3 m where the floor should be)."""
+    from griha.data.layout_targets import hidden_floor_columns
+    from griha.geometry.camera import quat_from_yaw_pitch_roll
+    from griha.geometry.raycast import render_room
+
+    K = np.array([[100.0, 0.0, 80.0], [0.0, 100.0, 60.0], [0.0, 0.0, 1.0]])
+    room = np.array([[-3.0, -1.0], [3.0, -1.0], [3.0, 4.0], [-3.0, 4.0]])
+    q = quat_from_yaw_pitch_roll(0.0, 0.0, 0.0)
+    t = np.array([0.0, 1.5, 0.0])
+    labels, depth = render_room(room, K, 160, 120, t, q, 0.0, 2.8)
+    # the wall's foot 4 m ahead: v = 60 + 100 * 1.5 / 4 = 97.5, so the first floor row is 98
+    assert (labels[97, 10:150] >= 3).all() and (labels[98, 10:150] == 1).all()
+    none = hidden_floor_columns(labels, depth, K, q, t, floor_y=0.0)
+    assert not none.any()                     # the empty room: nothing hidden
+    cluttered = depth.copy()
+    cluttered[90:, 100:] = np.minimum(cluttered[90:, 100:], 3.0)
+    hidden = hidden_floor_columns(labels, cluttered, K, q, t, floor_y=0.0)
+    np.testing.assert_array_equal(hidden, np.arange(160) >= 100)
+    unknown = cluttered.copy()
+    unknown[:, 120:] = 0.0                    # no depth: never hidden
+    assert hidden_floor_columns(labels, unknown, K, q, t, 0.0).sum() == 20
+    with pytest.raises(ValueError, match="differ in size"):
+        hidden_floor_columns(labels, depth[:-1], K, q, t, 0.0)
+
+
+def test_dataset_weighs_the_wall_floor_channel_where_the_boundary_is_hidden(tmp_path):
+    from griha.data.layout import LayoutDataset
+    from griha.geometry.fixtures import square_room, write_fixture_capture
+    from griha.io import read_capture
+    from griha.io.capture import write_depth_png
+
+    root = write_fixture_capture(tmp_path / "cap", square_room(), width=64, height=48,
+                                 focal=52.5)
+    cap = read_capture(root)
+    frame = cap.frames[0]
+    depth = cap.load_depth(frame)
+    depth[:, 40:] = np.minimum(depth[:, 40:], 0.5)  # something 0.5 m away in columns 40..63
+    write_depth_png(cap.path(frame.depth), depth)
+    plain = LayoutDataset([root], input_size=(48, 64))[0]
+    assert torch.all(plain["boundary_weight"] == 1.0)
+    item = LayoutDataset([root], input_size=(48, 64), hidden_weight=2.0)[0]
+    w = item["boundary_weight"].numpy()
+    assert (w[0] == 1).all() and (w[2] == 1).all()
+    cols = np.flatnonzero((w[1] == 3.0).all(0))
+    has_floor = (cap.load_layout(frame) == 1).any(0)
+    np.testing.assert_array_equal(cols, np.flatnonzero(has_floor & (np.arange(64) >= 40)))
+    assert (w[1][:, :40] == 1.0).all()
+    assert int(item["labels"].max()) < 128     # the carrying bit is gone from the targets

@@ -10,23 +10,27 @@ __all__ = ["LayoutLoss", "weighted_bce"]
 
 
 def weighted_bce(
-    logits: torch.Tensor, target: torch.Tensor, pos_weight: float
+    logits: torch.Tensor, target: torch.Tensor, pos_weight: float,
+    weight: torch.Tensor | None = None,
 ) -> torch.Tensor:
     """Binary cross-entropy with positive pixels up-weighted.
 
     The weight of a pixel is ``1 + (pos_weight - 1) * target``, so soft (Gaussian-widened)
-    targets are weighted in proportion to how much they are a boundary.
+    targets are weighted in proportion to how much they are a boundary; times ``weight``.
 
     Args:
         logits: (B, C, H, W) logits.
         target: (B, C, H, W) targets in [0, 1].
         pos_weight: weight of a pixel with target 1.
+        weight: (B, C, H, W) further per-pixel weights, or None.
 
     Returns:
         Scalar mean loss.
     """
-    weight = 1.0 + (pos_weight - 1.0) * target
-    return F.binary_cross_entropy_with_logits(logits, target, weight=weight)
+    w = 1.0 + (pos_weight - 1.0) * target
+    if weight is not None:
+        w = w * weight
+    return F.binary_cross_entropy_with_logits(logits, target, weight=w)
 
 
 class LayoutLoss(nn.Module):
@@ -64,9 +68,11 @@ class LayoutLoss(nn.Module):
             out: network outputs ``boundary`` (B, 3, H, W), ``corner`` (B, K, H, W),
                 ``room_type`` (B, 11) logits.
             batch: targets ``boundary``, ``corner`` (same shapes, [0, 1]) and ``room_type``
-                (B,) int64 (``-1`` ignored).
+                (B,) int64 (``-1`` ignored); optionally ``boundary_weight`` (B, 3, H, W)
+                per-pixel weights of the boundary term.
         """
-        lb = weighted_bce(out["boundary"], batch["boundary"], self.boundary_pos_weight)
+        lb = weighted_bce(out["boundary"], batch["boundary"], self.boundary_pos_weight,
+                          batch.get("boundary_weight"))
         lc = weighted_bce(out["corner"], batch["corner"], self.corner_pos_weight)
         rt = batch["room_type"]
         if (rt >= 0).any():
