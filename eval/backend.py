@@ -10,7 +10,7 @@ variant from the captures' own depth, layout and door boxes, and scores it again
 - ``paper-noalign``: the same without Algorithms 2-3;
 - ``floorplane``: ours with the capture's ``floor_y`` and the floor height self-calibrated per
   photo from the photos' disagreement about the walls and about the storey's ceiling height
-  (no depth read at all; the default, which for true layouts includes ``ceiling_level``);
+  (no depth read at all; the default, with ``ceiling_level``);
 - ``floorplane-noceiling``: the same from the walls alone (``PlanOptions(ceiling_level=False)``);
 - ``floorplane-tiltcal`` / ``-tiltcal-noceiling``: the calibration also models each photo's
   tilt, yaw and position errors (``floor_tilt=True``), with and without the ceiling;

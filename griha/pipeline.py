@@ -246,9 +246,15 @@ class PlanOptions:
             pairs measure the ceiling's height above the floor with the photo's camera
             height, and the calibration holds every photo to one ceiling height for the
             storey (``ceilings`` of :func:`griha.geometry.floorcal.calibrate_floors`), which
-            measures the vertical drift between rooms. None: on for oracle layouts, off for
-            model layouts (whose wall-floor boundary stops at furniture, so the pairs measure
-            the ceiling too low by 0.1-0.3 m, ``results/ceiling_height*.md``).
+            measures the vertical drift between rooms. A learned wall-floor boundary that
+            stops at furniture measures the ceiling too low (0.1-0.3 m,
+            ``results/ceiling_height*.md``), but alike in most photos, and the storey's
+            height is a free unknown. With the layout network (``eval/model_plans.py``,
+            ``results/model_plans_level*.md``): area MAPE 4.14 / 4.45 / 7.23 -> 3.12 / 4.35 /
+            5.00 % (classrooms / offices / labs, train split, 20 captures per preset), 4.77 /
+            4.30 / 6.09 -> 4.49 / 4.36 / 4.59 % (test split, 5), and on the benchmark floors
+            5.82 / 7.27 / 9.09 -> 5.28 / 7.27 / 8.19 % (5); with true layouts see
+            ``floor_tilt``. Office photos rarely show the ceiling, so little changes there.
         ceiling_sigma: ``ceiling_level``: metres, the scatter of the photos' ceiling
             heights about the storey's that their tilt does not explain.
         ceiling_tilt: ``ceiling_level`` without ``floor_tilt``: radians, the poses' tilt
@@ -283,7 +289,7 @@ class PlanOptions:
     ceiling_fill: Literal["off", "photos", "columns"] = "photos"
     ceiling_refine: bool = False
     ceiling_passes: int = 2
-    ceiling_level: bool | None = None
+    ceiling_level: bool = True
     ceiling_sigma: float = 0.015
     ceiling_tilt: float = 0.005
     upright: bool = True
@@ -303,8 +309,6 @@ class PlanOptions:
             if self.wall_support is None else self.wall_support,
             ceiling_rescue=(layout == "model") if self.ceiling_rescue is None
             else self.ceiling_rescue,
-            ceiling_level=(layout != "model") if self.ceiling_level is None
-            else self.ceiling_level,
         )
 
 

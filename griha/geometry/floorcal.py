@@ -44,8 +44,8 @@ with ``T`` the storey's ceiling height, one unknown eliminated like a wall offse
 only tell photos apart that see the same wall from different distance-to-height ratios; the
 ceiling ties every photo of every room to the same plane, so the drift between rooms is
 measured instead of following the trend's prior. It assumes one ceiling height for the storey
-(rooms that differ are down-weighted by the Huber weights) and wall feet that the boundary
-really shows: learned boundaries that stop at furniture measure ``T_k`` too low.
+(rooms that differ are down-weighted by the Huber weights). A learned boundary that stops at
+furniture measures ``T_k`` too low, but alike in most photos, which ``T`` absorbs.
 """
 
 from __future__ import annotations
