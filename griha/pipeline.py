@@ -156,6 +156,11 @@ class PlanOptions:
         floor_trend: ``"calibrate"``: model the offsets of all rooms together as drift that
             grows with the path walked plus a per-room departure (see
             :mod:`griha.geometry.floorcal`); False: one independent offset per room.
+        floor_rate_prior: ``floor_trend``: prior standard deviation of the vertical drift
+            rate, metres per metre of path walked (the synthetic world's drift is 0.002;
+            with the layout network, 0.003 changed the train split's area MAPE by at most
+            0.06 points and the benchmark offices' from 7.27 to 7.12 %, one-off runs of
+            ``eval/model_plans.py``).
         floor_tilt: ``"calibrate"``: also model each photo's own tilt, yaw (0.4 degree prior)
             and position (1.5 cm prior) errors (the pose jitter's tilt moves far walls most).
             Off by default: the per-photo terms mimic a room-wide height error well enough
@@ -278,6 +283,7 @@ class PlanOptions:
     floor_max_std: float = 0.04
     estimated_floor_std: float = 0.3
     floor_trend: bool = True
+    floor_rate_prior: float = 0.01
     floor_tilt: bool = False
     yaw_correction: Literal["photo", "room", "none"] = "room"
     register_doors: bool = True
@@ -1120,6 +1126,7 @@ def solve_rooms(
                 ceiling_sigma=options.ceiling_sigma, ceiling_tilt=options.ceiling_tilt,
                 path=path_lengths(capture) if options.floor_trend else None,
                 max_std=options.floor_max_std, support=options.wall_support,
+                prior_rate=options.floor_rate_prior,
                 **({"prior_tilt": 0.007, "prior_shift": 0.015} if options.floor_tilt else {}),
                 **({"prior_offset": floor_prior, "prior_room": floor_prior / 2,
                     "max_offset": 2 * floor_prior} if floor_prior is not None else {}),
