@@ -160,6 +160,21 @@ def main(argv: list[str] | None = None) -> int:
             spec = ", ".join(f"{k}={v}" for k, v in opts.items()) or "defaults"
             lines.append(f"| {preset} | {name} | {spec} | {len(sel)} | {a.mean():.2f} | "
                          f"{np.median(a):.2f} | {np.percentile(a, 90):.2f} | {b.mean():.2f} |")
+    sources = sorted({r["source"] for r in rows})
+    if len(sources) > 1:  # the same, per source (a split or the benchmark floors)
+        lines += ["", "Per source:", "",
+                  "| preset | source | variant | captures | area MAPE % | aspect MAPE % |",
+                  "| --- | --- | --- | ---: | ---: | ---: |"]
+        for preset in args.presets:
+            for source in sources:
+                for name, _ in variants:
+                    sel = [r for r in rows if r["preset"] == preset and r["variant"] == name
+                           and r["source"] == source]
+                    if sel:
+                        a = np.mean([r["area_mape"] for r in sel])
+                        b = np.mean([r["aspect_mape"] for r in sel])
+                        lines.append(f"| {preset} | {source} | {name} | {len(sel)} | {a:.2f} | "
+                                     f"{b:.2f} |")
     args.out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
     return 0

@@ -231,7 +231,8 @@ def calibrate_floors(
             floor that the photo measures with its height in ``heights`` (metres; see the
             module docstring) and its derivatives for the photo's tilt about the plan's two
             axes (metres per radian, the tilt terms' convention); None or frames absent: the
-            walls alone. Frames of rooms without wall rows are not used.
+            walls alone. Frames of rooms without wall rows are not used, nor the ceiling at all
+            unless photos of two rooms or more measure it.
         ceiling_sigma: metres, the scatter of the photos' ceiling heights about the storey's
             that tilt does not explain (rooms' ceilings differing by a centimetre or two);
             its Huber scale is twice the row's standard deviation.
@@ -268,21 +269,36 @@ def calibrate_floors(
         if not rows:
             break
         n_wall_rows = len(rows)
+        row_path = path or {}
+        ceil_var: list[float] = []
         if ceilings:
-            # one group: the storey's ceiling height, eliminated like a wall offset
+            # one row per room (its photos' mean; within a room their heights differ by the
+            # drift over a few metres of path, which would only measure the drift rate, badly)
+            # in one group: the storey's ceiling height, eliminated like a wall offset
             with_rows = {x[1] for x in rows}
+            row_path = dict(row_path)
             for r, room in enumerate(names):
                 if r not in with_rows:
                     continue
-                for fid in sorted({seg.frame for seg in rooms[room]}):
-                    t_k, j1, j2 = ceilings.get(fid, (np.nan, 0.0, 0.0))
-                    if np.isfinite(t_k) and heights.get(fid, 0.0) > 0:
-                        rows.append((n_walls, r, fid, float(t_k), float(t_k) / heights[fid],
-                                     0, 1.0, 0.0, float(j1), float(j2)))
-            if len(rows) - n_wall_rows >= 2:
+                meas = [(fid, *ceilings[fid]) for fid in sorted({sg.frame for sg in rooms[room]})
+                        if fid in ceilings and np.isfinite(ceilings[fid][0])
+                        and heights.get(fid, 0.0) > 0]
+                if not meas:
+                    continue
+                t_k = np.array([m[1] for m in meas])
+                b_k = t_k / np.array([heights[m[0]] for m in meas])
+                jj = np.array([m[2] ** 2 + m[3] ** 2 for m in meas])
+                pseudo = f"{room}\x00ceiling"
+                row_path[pseudo] = float(np.mean([(path or {}).get(m[0], 0.0) for m in meas]))
+                rows.append((n_walls, r, pseudo, float(t_k.mean()), float(b_k.mean()), 0, 1.0,
+                             0.0, 0.0, 0.0))
+                tilt_var = 0.0 if prior_tilt > 0 else ceiling_tilt**2 * float(jj.mean())
+                ceil_var.append(ceiling_sigma**2 + tilt_var / len(meas))
+            if len(ceil_var) >= 2:  # the ceiling ties rooms together: two at least
                 n_walls += 1
             else:
                 del rows[n_wall_rows:]
+                ceil_var = []
         is_ceil = np.arange(len(rows)) >= n_wall_rows
         wall = ~is_ceil
         # with per-photo terms or the ceiling, a room's own evidence is what the data tell about
@@ -292,7 +308,7 @@ def calibrate_floors(
         room_of = np.array([x[1] for x in rows])
         o = np.array([x[3] for x in rows])
         a = np.array([x[4] for x in rows])
-        s = np.array([path.get(x[2], 0.0) if trend else 0.0 for x in rows])  # type: ignore[union-attr]
+        s = np.array([row_path.get(x[2], 0.0) if trend else 0.0 for x in rows])
         n_r = len(names)
         # columns: a (offset at path 0), b (rate), u_room...; delta_k = a + b s_k + u_r
         slide = prior_slide > 0 and path is not None
@@ -303,7 +319,7 @@ def calibrate_floors(
         prior = np.array([prior_offset, prior_rate] + [prior_room] * n_r) if trend else \
             np.array([1e-6, 1e-6] + [1.0] * n_r)  # one free offset per room
         if slide:  # horizontal slides move walls, not the ceiling's height
-            sp_all = np.array([path.get(x[2], 0.0) for x in rows])  # type: ignore[union-attr]
+            sp_all = np.array([row_path.get(x[2], 0.0) for x in rows])
             s_mean = np.bincount(room_of, sp_all, n_r) / np.maximum(np.bincount(room_of, None,
                                                                                  n_r), 1)
             coord = np.array([x[5] for x in rows])
@@ -311,26 +327,23 @@ def calibrate_floors(
                 is_ceil, 0.0, sp_all - s_mean[room_of])
             prior = np.concatenate([prior, np.full(2 * n_r, prior_slide)])
         base = np.array([x[6] for x in rows])
+        photos = sorted({x[2] for x in rows[:n_wall_rows]})  # the ceiling rows are rooms'
+        col = {f: k for k, f in enumerate(photos)}
         if prior_tilt > 0:  # per photo: yaw and tilt errors (radians)
-            fids = sorted({x[2] for x in rows})
-            col = {f: k for k, f in enumerate(fids)}
-            J = np.zeros((len(rows), 3 * len(fids)))
-            for i, x in enumerate(rows):
+            J = np.zeros((len(rows), 3 * len(photos)))
+            for i, x in enumerate(rows[:n_wall_rows]):
                 J[i, 3 * col[x[2]]:3 * col[x[2]] + 3] = x[7:10]
             X = np.concatenate([X, J], 1)
-            prior = np.concatenate([prior, np.full(3 * len(fids), prior_tilt)])
+            prior = np.concatenate([prior, np.full(3 * len(photos), prior_tilt)])
         if prior_shift > 0:  # per photo: its own position error across each axis (metres)
-            fids = sorted({x[2] for x in rows})
-            col = {f: k for k, f in enumerate(fids)}
-            T = np.zeros((len(rows), 2 * len(fids)))
-            for i, x in enumerate(rows):
-                T[i, 2 * col[x[2]] + x[5]] = 0.0 if is_ceil[i] else 1.0
+            T = np.zeros((len(rows), 2 * len(photos)))
+            for i, x in enumerate(rows[:n_wall_rows]):
+                T[i, 2 * col[x[2]] + x[5]] = 1.0
             X = np.concatenate([X, T], 1)
-            prior = np.concatenate([prior, np.full(2 * len(fids), prior_shift)])
+            prior = np.concatenate([prior, np.full(2 * len(photos), prior_shift)])
         # the ceiling rows' variance: the storey's ceiling, plus the tilt jitter where it is
-        # not modelled
-        jt2 = np.array([x[8] ** 2 + x[9] ** 2 for x in rows])
-        c_var = ceiling_sigma**2 + (0.0 if prior_tilt > 0 else ceiling_tilt**2) * jt2
+        # not modelled, averaged over the room's photos
+        c_var = np.concatenate([np.ones(n_wall_rows), ceil_var])
         wts = base.copy()
         sigma = min_sigma
         pr = prior.copy()

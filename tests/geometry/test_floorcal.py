@@ -162,7 +162,8 @@ def test_the_ceiling_measures_a_drifted_room(tmp_path, protocol):
     capture = read_capture(root)
     gt = read_plan(root / "ground_truth.json")
     walls = make_plan(capture, options=PlanOptions(ceiling_level=False))
-    level = make_plan(capture, options=PlanOptions(ceiling_tilt=0.0))  # ceiling_level on
+    # the fixture: no tilt jitter, one exact ceiling height
+    level = make_plan(capture, options=PlanOptions(ceiling_tilt=0.0, ceiling_sigma=0.005))
     seen = {room: [o.ceiling_measured[0] for o in level.observations.values()
                    if o.frame.room == room and o.ceiling_measured is not None] for room in "abc"}
     assert all(len(t) >= 2 for t in seen.values())
