@@ -169,10 +169,10 @@ class PlanOptions:
             ``tests/geometry/test_floorcal.py``), although on the synthetic benchmark, whose
             jitter is small and whose drift is smooth, it is better: with true layouts, heavy
             clutter and default pose noise (``eval/backend.py``, 20 captures per preset,
-            seeds 1000-1009 and 2000-2009, one-off runs) area MAPE 2.40 / 2.10 / 2.22 %
+            seeds 1000-1009 and 2000-2009, one-off runs) area MAPE 2.40 / 2.11 / 2.22 %
             (classrooms / offices / labs) with neither it nor ``ceiling_level``, 1.97 / 1.66
-            / 2.28 % with it, 1.77 / 2.09 / 1.89 % with ``ceiling_level``, 1.55 / 1.52 /
-            1.77 % with both.
+            / 2.28 % with it, 1.80 / 2.08 / 1.86 % with ``ceiling_level`` (the default),
+            1.73 / 1.59 / 1.64 % with both.
         yaw_correction: floor-plane with ``local``: remove one common yaw error per room
             (``"room"``, default: drift turns a room's photos alike, and one photo's far walls
             give noisy directions), each photo's own (``"photo"``) or none.
