@@ -254,12 +254,19 @@ class PlanOptions:
             measures the vertical drift between rooms. A learned wall-floor boundary that
             stops at furniture measures the ceiling too low (0.1-0.3 m,
             ``results/ceiling_height*.md``), but alike in most photos, and the storey's
-            height is a free unknown. With the layout network (``eval/model_plans.py``,
-            ``results/model_plans_level*.md``): area MAPE 4.14 / 4.45 / 7.23 -> 3.12 / 4.35 /
-            5.00 % (classrooms / offices / labs, train split, 20 captures per preset), 4.77 /
-            4.30 / 6.09 -> 4.49 / 4.36 / 4.59 % (test split, 5), and on the benchmark floors
-            5.82 / 7.27 / 9.09 -> 5.28 / 7.27 / 8.19 % (5); with true layouts see
-            ``floor_tilt``. Office photos rarely show the ceiling, so little changes there.
+            height is a free unknown. Each room's photos give one row (their mean), and the
+            ceiling is used only when two rooms or more measure it. With the layout network
+            (``python eval/model_plans.py --bench data/generated/bench/320x240 --variant
+            default --variant no-ceiling-level:ceiling_level=False``,
+            ``results/model_plans_level.md``, 18 captures per preset): area MAPE 4.80 / 5.39 /
+            7.57 -> 4.41 / 5.31 / 5.56 % (classrooms / offices / labs), on the benchmark
+            floors alone 5.82 / 7.27 / 9.09 -> 5.69 / 7.27 / 7.85 %; on 20 train captures per
+            preset 4.14 / 4.45 / 7.23 (the ``before`` rows of
+            ``results/model_plans_ceiling_train_base.md``) -> 3.17 / 4.26 / 4.57 %
+            (``results/model_plans_level_train.md``, whose ``s4`` / ``s8`` rows are
+            ``ceiling_sigma`` 0.04 / 0.08). Office photos
+            rarely show the ceiling, so little changes there. With true layouts see
+            ``floor_tilt``.
         ceiling_sigma: ``ceiling_level``: metres, the scatter of the photos' ceiling
             heights about the storey's that their tilt does not explain.
         ceiling_tilt: ``ceiling_level`` without ``floor_tilt``: radians, the poses' tilt
