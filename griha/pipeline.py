@@ -271,6 +271,18 @@ class PlanOptions:
             heights about the storey's that their tilt does not explain.
         ceiling_tilt: ``ceiling_level`` without ``floor_tilt``: radians, the poses' tilt
             jitter, which moves each photo's ceiling height by its tilt derivatives times it.
+        ceiling_photo_sigma: ``ceiling_level``: metres, each photo's own error of its
+            ceiling height beyond the tilt's, which averages over a room's photos. None: 0.1
+            for model layouts (a learned wall-floor boundary that stops at furniture measures
+            the ceiling too low, by more in some photos than in others), 0 for oracle layouts.
+            With the layout network, 0.1 against 0 (one-off runs of ``eval/model_plans.py``
+            and ``eval/capture_variants.py``): area MAPE 3.02 / 4.33 / 4.84 against 3.17 /
+            4.26 / 4.57 % on 20 train captures per preset (classrooms / offices / labs), 6.03
+            / 7.27 / 7.72 against 5.69 / 7.27 / 7.85 % on the benchmark floors, and on the 6
+            test captures of the capture variants 4.27 against 4.76 % as stored, 11.40
+            against 12.80 % for portrait crops, 18.38 against 19.04 % for 16:9 crops, 5.88
+            against 6.23 % at double resolution: a room measured by one photo no longer
+            anchors the others.
     """
 
     local: bool = True
@@ -305,6 +317,7 @@ class PlanOptions:
     ceiling_level: bool = True
     ceiling_sigma: float = 0.015
     ceiling_tilt: float = 0.005
+    ceiling_photo_sigma: float | None = None
     upright: bool = True
 
     def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
@@ -322,6 +335,8 @@ class PlanOptions:
             if self.wall_support is None else self.wall_support,
             ceiling_rescue=(layout == "model") if self.ceiling_rescue is None
             else self.ceiling_rescue,
+            ceiling_photo_sigma=(0.1 if layout == "model" else 0.0)
+            if self.ceiling_photo_sigma is None else self.ceiling_photo_sigma,
         )
 
 
@@ -1131,6 +1146,7 @@ def solve_rooms(
             offsets, floor_cals = calibrate_floors(
                 with_segs, heights, theta, ceilings=ceilings,
                 ceiling_sigma=options.ceiling_sigma, ceiling_tilt=options.ceiling_tilt,
+                ceiling_photo_sigma=options.ceiling_photo_sigma or 0.0,
                 path=path_lengths(capture) if options.floor_trend else None,
                 max_std=options.floor_max_std, support=options.wall_support,
                 prior_rate=options.floor_rate_prior,

@@ -195,6 +195,7 @@ def calibrate_floors(
     ceilings: dict[str, float] | None = None,
     ceiling_sigma: float = 0.015,
     ceiling_tilt: float = 0.005,
+    ceiling_photo_sigma: float = 0.0,
 ) -> tuple[dict[str, float], dict[str, FloorCalibration]]:
     """Estimate per-photo floor offsets from the photos' disagreement about their rooms' walls.
 
@@ -239,6 +240,8 @@ def calibrate_floors(
         ceiling_tilt: radians, the pose's tilt jitter, which moves a photo's ceiling height
             by its derivatives times it (added to ``ceiling_sigma`` in quadrature unless
             ``prior_tilt`` models each photo's tilt).
+        ceiling_photo_sigma: metres, each photo's own error of its ceiling height beyond the
+            tilt's (learned boundaries that stop at furniture); averages over a room's photos.
 
     Returns:
         ``(offsets, calibrations)``: per frame id the floor offset to apply (metres; frames of
@@ -293,7 +296,7 @@ def calibrate_floors(
                 rows.append((n_walls, r, pseudo, float(t_k.mean()), float(b_k.mean()), 0, 1.0,
                              0.0, 0.0, 0.0))
                 tilt_var = 0.0 if prior_tilt > 0 else ceiling_tilt**2 * float(jj.mean())
-                ceil_var.append(ceiling_sigma**2 + tilt_var / len(meas))
+                ceil_var.append(ceiling_sigma**2 + (tilt_var + ceiling_photo_sigma**2) / len(meas))
             if len(ceil_var) >= 2:  # the ceiling ties rooms together: two at least
                 n_walls += 1
             else:
