@@ -259,12 +259,12 @@ class PlanOptions:
             (``python eval/model_plans.py --bench data/generated/bench/320x240 --variant
             default --variant no-ceiling-level:ceiling_level=False``,
             ``results/model_plans_level.md``, 18 captures per preset): area MAPE 4.80 / 5.39 /
-            7.57 -> 4.41 / 5.31 / 5.56 % (classrooms / offices / labs), on the benchmark
-            floors alone 5.82 / 7.27 / 9.09 -> 5.69 / 7.27 / 7.85 %; on 20 train captures per
+            7.57 -> 4.34 / 5.34 / 5.77 % (classrooms / offices / labs), on the benchmark
+            floors alone 5.82 / 7.27 / 9.09 -> 6.03 / 7.27 / 7.72 %; on 20 train captures per
             preset 4.14 / 4.45 / 7.23 (the ``before`` rows of
-            ``results/model_plans_ceiling_train_base.md``) -> 3.17 / 4.26 / 4.57 %
-            (``results/model_plans_level_train.md``, whose ``s4`` / ``s8`` rows are
-            ``ceiling_sigma`` 0.04 / 0.08). Office photos
+            ``results/model_plans_ceiling_train_base.md``) -> 3.17 / 4.26 / 4.57 % with
+            ``ceiling_photo_sigma=0`` (``results/model_plans_level_train.md``, whose ``s4`` /
+            ``s8`` rows are ``ceiling_sigma`` 0.04 / 0.08). Office photos
             rarely show the ceiling, so little changes there. With true layouts see
             ``floor_tilt``.
         ceiling_sigma: ``ceiling_level``: metres, the scatter of the photos' ceiling
