@@ -172,7 +172,7 @@ class PlanOptions:
             seeds 1000-1009 and 2000-2009, one-off runs) area MAPE 2.40 / 2.11 / 2.22 %
             (classrooms / offices / labs) with neither it nor ``ceiling_level``, 1.97 / 1.66
             / 2.28 % with it, 1.80 / 2.08 / 1.86 % with ``ceiling_level`` (the default),
-            1.73 / 1.59 / 1.64 % with both.
+            1.70 / 1.57 / 1.72 % with both.
         yaw_correction: floor-plane with ``local``: remove one common yaw error per room
             (``"room"``, default: drift turns a room's photos alike, and one photo's far walls
             give noisy directions), each photo's own (``"photo"``) or none.
@@ -269,8 +269,8 @@ class PlanOptions:
             ``floor_tilt``.
         ceiling_sigma: ``ceiling_level``: metres, the scatter of the photos' ceiling
             heights about the storey's that their tilt does not explain.
-        ceiling_tilt: ``ceiling_level`` without ``floor_tilt``: radians, the poses' tilt
-            jitter, which moves each photo's ceiling height by its tilt derivatives times it.
+        ceiling_tilt: ``ceiling_level``: radians, the poses' tilt jitter, which moves each
+            photo's ceiling height by its tilt derivatives times it.
         ceiling_photo_sigma: ``ceiling_level``: metres, each photo's own error of its
             ceiling height beyond the tilt's, which averages over a room's photos. None: 0.1
             for model layouts (a learned wall-floor boundary that stops at furniture measures

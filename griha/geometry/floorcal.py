@@ -42,8 +42,11 @@ its top edge at the same azimuth measures the ceiling's height above the floor a
 
 with ``T`` the storey's ceiling height, one unknown eliminated like a wall offset. The walls
 only tell photos apart that see the same wall from different distance-to-height ratios; the
-ceiling ties every photo of every room to the same plane, so the drift between rooms is
-measured instead of following the trend's prior. It assumes one ceiling height for the storey
+ceiling ties every room to the same plane, so the drift between rooms is measured instead of
+following the trend's prior. Each room gives one row, the mean of its photos' (within a room
+the photos' heights differ only by the drift over a few metres of path, which their rows
+would measure as a drift rate, badly), and the ceiling is used only when two rooms or more
+measure it. It assumes one ceiling height for the storey
 (rooms that differ are down-weighted by the Huber weights). A learned boundary that stops at
 furniture measures ``T_k`` too low, but alike in most photos, which ``T`` absorbs.
 """
@@ -192,7 +195,7 @@ def calibrate_floors(
     min_sigma: float = 0.005,
     rounds: int = 3,
     support: str = "points",
-    ceilings: dict[str, float] | None = None,
+    ceilings: dict[str, tuple[float, float, float]] | None = None,
     ceiling_sigma: float = 0.015,
     ceiling_tilt: float = 0.005,
     ceiling_photo_sigma: float = 0.0,
@@ -238,8 +241,8 @@ def calibrate_floors(
             that tilt does not explain (rooms' ceilings differing by a centimetre or two);
             its Huber scale is twice the row's standard deviation.
         ceiling_tilt: radians, the pose's tilt jitter, which moves a photo's ceiling height
-            by its derivatives times it (added to ``ceiling_sigma`` in quadrature unless
-            ``prior_tilt`` models each photo's tilt).
+            by its derivatives times it (in quadrature, averaging over a room's photos; the
+            room rows carry no per-photo tilt terms, also with ``prior_tilt``).
         ceiling_photo_sigma: metres, each photo's own error of its ceiling height beyond the
             tilt's (learned boundaries that stop at furniture); averages over a room's photos.
 
@@ -295,7 +298,7 @@ def calibrate_floors(
                 row_path[pseudo] = float(np.mean([(path or {}).get(m[0], 0.0) for m in meas]))
                 rows.append((n_walls, r, pseudo, float(t_k.mean()), float(b_k.mean()), 0, 1.0,
                              0.0, 0.0, 0.0))
-                tilt_var = 0.0 if prior_tilt > 0 else ceiling_tilt**2 * float(jj.mean())
+                tilt_var = ceiling_tilt**2 * float(jj.mean())
                 ceil_var.append(ceiling_sigma**2 + (tilt_var + ceiling_photo_sigma**2) / len(meas))
             if len(ceil_var) >= 2:  # the ceiling ties rooms together: two at least
                 n_walls += 1
@@ -344,8 +347,8 @@ def calibrate_floors(
                 T[i, 2 * col[x[2]] + x[5]] = 1.0
             X = np.concatenate([X, T], 1)
             prior = np.concatenate([prior, np.full(2 * len(photos), prior_shift)])
-        # the ceiling rows' variance: the storey's ceiling, plus the tilt jitter where it is
-        # not modelled, averaged over the room's photos
+        # the ceiling rows' variance: the storey's ceiling, plus the photos' tilt jitter and
+        # own errors averaged over the room's photos
         c_var = np.concatenate([np.ones(n_wall_rows), ceil_var])
         wts = base.copy()
         sigma = min_sigma
