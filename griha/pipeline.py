@@ -769,7 +769,7 @@ def observe_frames(
                 except ValueError as exc:
                     o.warnings.append(f"{f.id}: no corner found ({exc}); photo skipped")
         obs[f.id] = o
-    if method == "floorplane" and options.ceiling_level:
+    if method == "floorplane" and options.ceiling_level and options.floor == "calibrate":
         # before any ceiling fill or rescue: pairs of the photos' own wall-floor boundaries
         _, unit, _, _ = _room_ceilings(obs, inputs, {fid: o.points for fid, o in obs.items()})
         for fid, u in unit.items():
