@@ -267,8 +267,9 @@ class PlanOptions:
             ``s8`` rows are ``ceiling_sigma`` 0.04 / 0.08). Office photos
             rarely show the ceiling, so little changes there. With true layouts see
             ``floor_tilt``.
-        ceiling_sigma: ``ceiling_level``: metres, the scatter of the photos' ceiling
-            heights about the storey's that their tilt does not explain.
+        ceiling_sigma: ``ceiling_level``: metres, the scatter of the rooms' ceiling heights
+            about the storey's (the synthetic world's rooms differ by up to 2 cm); it does not
+            average over a room's photos.
         ceiling_tilt: ``ceiling_level``: radians, the poses' tilt jitter, which moves each
             photo's ceiling height by its tilt derivatives times it.
         ceiling_photo_sigma: ``ceiling_level``: metres, each photo's own error of its

@@ -237,9 +237,9 @@ def calibrate_floors(
             axes (metres per radian, the tilt terms' convention); None or frames absent: the
             walls alone. Frames of rooms without wall rows are not used, nor the ceiling at all
             unless photos of two rooms or more measure it.
-        ceiling_sigma: metres, the scatter of the photos' ceiling heights about the storey's
-            that tilt does not explain (rooms' ceilings differing by a centimetre or two);
-            its Huber scale is twice the row's standard deviation.
+        ceiling_sigma: metres, the scatter of the rooms' ceiling heights about the storey's
+            (rooms' ceilings differing by a centimetre or two; it does not average over a
+            room's photos); each room row's Huber scale is twice its standard deviation.
         ceiling_tilt: radians, the pose's tilt jitter, which moves a photo's ceiling height
             by its derivatives times it (in quadrature, averaging over a room's photos; the
             room rows carry no per-photo tilt terms, also with ``prior_tilt``).
