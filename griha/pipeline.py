@@ -53,7 +53,7 @@ from griha.geometry.doors import (
 )
 from griha.geometry.floorcal import FloorCalibration, calibrate_floors, scale_segments
 from griha.geometry.lines import Line
-from griha.geometry.manhattan import dominant_direction, to_manhattan
+from griha.geometry.manhattan import dominant_direction
 from griha.geometry.polygons import (
     align_to_boundary,
     ensure_ccw,
@@ -770,15 +770,15 @@ def observe_frames(
                 except ValueError as exc:
                     o.warnings.append(f"{f.id}: no corner found ({exc}); photo skipped")
         obs[f.id] = o
+    own_pairs = None  # pairs of the photos' own wall-floor boundaries (before fill or rescue)
     if method == "floorplane" and options.ceiling_level and options.floor == "calibrate":
-        # before any ceiling fill or rescue: pairs of the photos' own wall-floor boundaries
-        _, unit, _, _ = _room_ceilings(obs, inputs, {fid: o.points for fid, o in obs.items()})
-        for fid, u in unit.items():
+        own_pairs = _room_ceilings(obs, inputs, {fid: o.points for fid, o in obs.items()})
+        for fid, u in own_pairs[1].items():
             o = obs[fid]
             t = o.frame.pose.t
             o.ceiling_measured = photo_ceiling_height((t[0], -t[2]), o.points, u, o.height)
     if method == "floorplane" and not options.resplit_walls and options.ceiling_fill != "off":
-        _fill_labels_from_ceiling(obs, inputs, options)
+        _fill_labels_from_ceiling(obs, inputs, options, own_pairs)
     if method == "floorplane" and options.resplit_walls and any(o.segments for o in obs.values()):
         polys = {fid: _boundary_plan_points(o, inputs) for fid, o in obs.items()}
         if options.ceiling_rescue:
@@ -834,8 +834,7 @@ def _point_sigma(xy: NDArray[np.float64], cam: NDArray[np.float64]) -> NDArray[n
 
 def _room_ceilings(
     obs: dict[str, FrameObservation], inputs: Inputs, floor_points: dict[str, NDArray],
-) -> tuple[dict[str, tuple[NDArray, NDArray]], dict[str, NDArray], dict[str, float | None],
-           dict[str, NDArray]]:
+) -> tuple[dict[str, tuple[NDArray, NDArray]], dict[str, NDArray], dict[str, float | None]]:
     """Each photo's wall-ceiling boundary and each room's ceiling height from the pairs.
 
     Args:
@@ -844,17 +843,15 @@ def _room_ceilings(
         floor_points: frame id -> (N, 2) the photo's floor boundary in the plan, metres.
 
     Returns:
-        ``(ceiling, unit, heights, per_frame)``: frame id -> ``(uv, xy)`` of its
-        wall-ceiling boundary pixels and their plan points on the plane 1 m above the camera;
-        frame id -> (N,) the unit-ceiling distance paired with each floor point (NaN:
-        unpaired; photos with floor points only); room -> its ceiling height above the floor
-        (metres; None when too few pairs), see :mod:`griha.geometry.ceiling`; frame id -> (N,)
-        the ceiling heights its pairs measure (metres, NaN: unpaired).
+        ``(ceiling, unit, heights)``: frame id -> ``(uv, xy)`` of its wall-ceiling boundary
+        pixels and their plan points on the plane 1 m above the camera; frame id -> (N,) the
+        unit-ceiling distance paired with each floor point (NaN: unpaired; photos with floor
+        points only); room -> its ceiling height above the floor (metres; None when too few
+        pairs), see :mod:`griha.geometry.ceiling`.
     """
     ceiling: dict[str, tuple[NDArray, NDArray]] = {}
     unit: dict[str, NDArray] = {}
     per_room: dict[str, list[NDArray[np.float64]]] = {}
-    per_frame: dict[str, NDArray[np.float64]] = {}
     for fid, o in obs.items():
         f = o.frame
         per_room.setdefault(f.room, [])
@@ -869,11 +866,10 @@ def _room_ceilings(
         cam = np.array([f.pose.t[0], -f.pose.t[2]])
         with np.errstate(invalid="ignore", divide="ignore"):
             unit[fid] = pair_by_azimuth(cam, xy, cxy[ok])
-            per_frame[fid] = o.height + np.linalg.norm(xy - cam, axis=1) / unit[fid]
-            per_room[f.room].append(per_frame[fid])
+            per_room[f.room].append(o.height + np.linalg.norm(xy - cam, axis=1) / unit[fid])
     heights = {room: room_ceiling_height(np.concatenate(v)) if v else None
                for room, v in per_room.items()}
-    return ceiling, unit, heights, per_frame
+    return ceiling, unit, heights
 
 
 def _walls_from_ceiling_only(o: FrameObservation) -> None:
@@ -898,8 +894,7 @@ def _rescue_hidden_floor(
     height above its floor (metres; None when too few pairs), see
     :mod:`griha.geometry.ceiling`.
     """
-    ceiling, unit, heights, _ = _room_ceilings(obs, inputs,
-                                               {fid: p[0] for fid, p in polys.items()})
+    ceiling, unit, heights = _room_ceilings(obs, inputs, {fid: p[0] for fid, p in polys.items()})
     for fid, (_, cxy) in ceiling.items():
         o = obs[fid]
         height = o.ceiling_height = heights[o.frame.room]
@@ -921,6 +916,7 @@ def _rescue_hidden_floor(
 
 def _fill_labels_from_ceiling(
     obs: dict[str, FrameObservation], inputs: Inputs, options: PlanOptions,
+    pairs: tuple | None = None,
 ) -> None:
     """Per-label segments: walls' columns without a wall-floor boundary get ceiling points.
 
@@ -931,12 +927,13 @@ def _fill_labels_from_ceiling(
     :func:`_room_ceilings`); a wall label's floor points and its ceiling-only points
     (:func:`~griha.geometry.ceiling.fill_from_ceiling`) then make its segment. With
     ``options.ceiling_fill == "photos"`` only photos without any floor segment are filled.
+    ``pairs``: :func:`_room_ceilings` of the photos' ``points`` when already made.
     """
     if options.ceiling_fill == "photos" and all(o.segments for o in obs.values()
                                                 if o.height is not None):
         return  # nothing to fill: skip the ceiling boundaries of every photo
-    ceiling, _, heights, _ = _room_ceilings(obs, inputs,
-                                            {fid: o.points for fid, o in obs.items()})
+    ceiling, _, heights = pairs or _room_ceilings(obs, inputs,
+                                                  {fid: o.points for fid, o in obs.items()})
     for fid, (uv, cxy) in ceiling.items():
         o = obs[fid]
         f = o.frame
@@ -1141,9 +1138,8 @@ def solve_rooms(
         if calibrate_floor:
             heights = {o.frame.id: o.height for o in obs.values() if o.height is not None}
             with_segs = {r: sg for r, sg in room_segs.items() if sg}
-            ceilings = ({o.frame.id: (o.ceiling_measured[0], *to_manhattan(
-                o.ceiling_measured[1:], theta)) for o in obs.values()
-                if o.ceiling_measured is not None} if options.ceiling_level else None)
+            ceilings = ({o.frame.id: o.ceiling_measured for o in obs.values()
+                         if o.ceiling_measured is not None} if options.ceiling_level else None)
             offsets, floor_cals = calibrate_floors(
                 with_segs, heights, theta, ceilings=ceilings,
                 ceiling_sigma=options.ceiling_sigma, ceiling_tilt=options.ceiling_tilt,

@@ -233,8 +233,9 @@ def calibrate_floors(
             fit, ``"consensus"`` for learned layouts.
         ceilings: per frame id ``(T, dT/dt_1, dT/dt_2)``: the ceiling's height above the
             floor that the photo measures with its height in ``heights`` (metres; see the
-            module docstring) and its derivatives for the photo's tilt about the plan's two
-            axes (metres per radian, the tilt terms' convention); None or frames absent: the
+            module docstring) and its derivatives for the photo's tilt about two orthogonal
+            horizontal axes (metres per radian; only their magnitude is used, for the row's
+            variance, so any such pair of axes will do); None or frames absent: the
             walls alone. Frames of rooms without wall rows are not used, nor the ceiling at all
             unless photos of two rooms or more measure it.
         ceiling_sigma: metres, the scatter of the rooms' ceiling heights about the storey's
