@@ -9,11 +9,13 @@ variant from the captures' own depth, layout and door boxes, and scores it again
 - ``paper``: the paper's method (Algorithm 1 per photo, global regularisation, Algorithms 2-3);
 - ``paper-noalign``: the same without Algorithms 2-3;
 - ``floorplane``: ours with the capture's ``floor_y`` and the floor height self-calibrated per
-  photo from the photos' disagreement about the walls and about the storey's ceiling height
-  (no depth read at all; the default, with ``ceiling_level``);
-- ``floorplane-noceiling``: the same from the walls alone (``PlanOptions(ceiling_level=False)``);
-- ``floorplane-tiltcal`` / ``-tiltcal-noceiling``: the calibration also models each photo's
-  tilt, yaw and position errors (``floor_tilt=True``), with and without the ceiling;
+  photo from the photos' disagreement about the walls and about the storey's ceiling height,
+  each photo's own tilt, yaw and position errors modelled and removed (no depth read at all;
+  the default);
+- ``floorplane-notilt``: the same without the per-photo error terms (``floor_tilt=False``);
+- ``floorplane-noceiling``: the same from the walls alone (``ceiling_level=False``);
+- ``floorplane-stop7``: the defaults before the per-photo terms and the tighter prior on
+  ``floor_y`` at the path's start (``floor_tilt=False, floor_start_prior=0.03``);
 - ``floorplane-nocal``: the same with ``floor_y`` as it is (no calibration; an ablation);
 - ``floorplane-depthfloor``: ours with the floor re-estimated per room from depth;
 - ``floorplane-depthfloor-nolocal``: the same without local regularisation (free wall lines,
@@ -47,9 +49,9 @@ VARIANTS = {
     "paper": ("paper", {}),
     "paper-noalign": ("paper", {"boundary": False}),
     "floorplane": ("floorplane", {}),
+    "floorplane-notilt": ("floorplane", {"floor_tilt": False}),
     "floorplane-noceiling": ("floorplane", {"ceiling_level": False}),
-    "floorplane-tiltcal": ("floorplane", {"floor_tilt": True}),
-    "floorplane-tiltcal-noceiling": ("floorplane", {"floor_tilt": True, "ceiling_level": False}),
+    "floorplane-stop7": ("floorplane", {"floor_tilt": False, "floor_start_prior": 0.03}),
     "floorplane-nocal": ("floorplane", {"floor": "capture"}),
     "floorplane-depthfloor": ("floorplane", {"floor": "depth"}),
     "floorplane-depthfloor-nolocal": ("floorplane", {"floor": "depth", "local": False}),

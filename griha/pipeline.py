@@ -51,7 +51,12 @@ from griha.geometry.doors import (
     place_door_ratio,
     place_door_rays,
 )
-from griha.geometry.floorcal import FloorCalibration, calibrate_floors, scale_segments
+from griha.geometry.floorcal import (
+    FloorCalibration,
+    calibrate_floors,
+    correct_photo_errors,
+    scale_segments,
+)
 from griha.geometry.lines import Line
 from griha.geometry.manhattan import dominant_direction
 from griha.geometry.polygons import (
@@ -161,18 +166,29 @@ class PlanOptions:
             with the layout network, 0.003 changed the train split's area MAPE by at most
             0.06 points and the benchmark offices' from 7.27 to 7.12 %, one-off runs of
             ``eval/model_plans.py``).
+        floor_start_prior: ``"calibrate"`` with the capture's ``floor_y``: metres, prior
+            standard deviation of the floor offset where the path starts (ARCore's plane
+            detection puts the floor within a centimetre or two there; the drift grows
+            from it). Chosen on captures that the reported numbers do not use (true
+            layouts, heavy clutter, default pose noise, ``eval/backend.py``'s evaluation of
+            seeds 2000-2009, one-off runs): 1.01 / 1.44 / 1.25 % area (classrooms / labs /
+            offices) with 0.03, 0.83 / 1.26 / 1.19 % with 0.015, 0.86 / 1.21 / 1.21 % with
+            0.01; with the layout network (train split, 20 captures per preset,
+            ``eval/model_plans.py``) 0.015 against 0.03 moved classrooms from 3.02 to 3.16 %,
+            offices from 4.33 to 4.25 %, labs from 4.84 to 4.74 %.
         floor_tilt: ``"calibrate"``: also model each photo's own tilt, yaw (0.4 degree prior)
-            and position (1.5 cm prior) errors (the pose jitter's tilt moves far walls most).
-            Off by default: the per-photo terms mimic a room-wide height error well enough
-            that a room's own photos no longer measure one (a single room 12 cm off, or one
-            room of three after a 10 cm jump of the tracking, is left uncorrected,
-            ``tests/geometry/test_floorcal.py``), although on the synthetic benchmark, whose
-            jitter is small and whose drift is smooth, it is better: with true layouts, heavy
-            clutter and default pose noise (``eval/backend.py``, 20 captures per preset,
-            seeds 1000-1009 and 2000-2009, one-off runs) area MAPE 2.40 / 2.11 / 2.22 %
-            (classrooms / offices / labs) with neither it nor ``ceiling_level``, 1.97 / 1.66
-            / 2.28 % with it, 1.80 / 2.08 / 1.86 % with ``ceiling_level`` (the default),
-            1.70 / 1.57 / 1.72 % with both.
+            and position (1.5 cm prior) errors (gravity a fraction of a degree off moves far
+            walls by centimetres) and remove them from its points (``floor_tilt_correct``);
+            see :mod:`griha.geometry.floorcal`. None: on for true layouts, off for the
+            layout network's (train split, 20 captures per preset, ``eval/model_plans.py``:
+            3.02 / 4.33 / 4.84 % area without, 3.20 / 4.54 / 4.86 % with; a learned boundary's
+            own errors are not a pose's). With true layouts, heavy clutter and default pose
+            noise (``eval/backend.py``, seeds 1000-1009, ``results/backend.md``): 1.65 /
+            2.05 / 1.80 % area (classrooms / labs / offices) without, 1.60 / 1.19 / 1.53 %
+            with; without noise it fits some pixel noise as tilts (0.09 -> 0.36 % worst).
+        floor_tilt_correct: with ``floor_tilt``, remove the photos' estimated errors from
+            their points before the rooms are fitted (False: nuisance terms of the floor
+            calibration only; seeds 1000-1009 as above, one-off run: 1.75 / 1.68 / 1.56 %).
         yaw_correction: floor-plane with ``local``: remove one common yaw error per room
             (``"room"``, default: drift turns a room's photos alike, and one photo's far walls
             give noisy directions), each photo's own (``"photo"``) or none.
@@ -304,7 +320,9 @@ class PlanOptions:
     estimated_floor_std: float = 0.3
     floor_trend: bool = True
     floor_rate_prior: float = 0.01
-    floor_tilt: bool = False
+    floor_start_prior: float = 0.015
+    floor_tilt: bool | None = None
+    floor_tilt_correct: bool = True
     yaw_correction: Literal["photo", "room", "none"] = "room"
     register_doors: bool = True
     resplit_walls: bool | None = None
@@ -338,6 +356,7 @@ class PlanOptions:
             else self.ceiling_rescue,
             ceiling_photo_sigma=(0.1 if layout == "model" else 0.0)
             if self.ceiling_photo_sigma is None else self.ceiling_photo_sigma,
+            floor_tilt=(layout != "model") if self.floor_tilt is None else self.floor_tilt,
         )
 
 
@@ -1149,9 +1168,13 @@ def solve_rooms(
                 prior_rate=options.floor_rate_prior,
                 **({"prior_tilt": 0.007, "prior_shift": 0.015} if options.floor_tilt else {}),
                 **({"prior_offset": floor_prior, "prior_room": floor_prior / 2,
-                    "max_offset": 2 * floor_prior} if floor_prior is not None else {}),
+                    "max_offset": 2 * floor_prior} if floor_prior is not None else
+                   {"prior_offset": options.floor_start_prior}),
             )
             for r, sg in with_segs.items():
+                errs = floor_cals[r].photo_errors if r in floor_cals else None
+                if errs and options.floor_tilt_correct:
+                    sg = correct_photo_errors(sg, heights, theta, errs)
                 room_segs[r] = scale_segments(sg, heights, offsets)
             for fid, d in offsets.items():
                 obs[fid].floor_offset = d

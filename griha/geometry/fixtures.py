@@ -105,6 +105,7 @@ def write_fixture_capture(
     height_jitter: float = 0.0,
     height_error: dict[str, float] | None = None,
     pitch: float = -0.35,
+    tilt_noise_deg: float = 0.0,
 ) -> Path:
     """Photograph ``rooms`` with the capture protocol and write a capture folder.
 
@@ -130,6 +131,8 @@ def write_fixture_capture(
         height_error: per room id, metres added to the written camera Y of all its photos (a
             vertical pose drift; the photos are rendered from the true heights).
         pitch: radians, the corner photos' pitch (negative: looking down).
+        tilt_noise_deg: standard deviation (degrees) of the pitch and of the roll error
+            written into capture.json (gravity's direction as the tracking has it).
 
     Returns:
         ``out_dir``.
@@ -196,7 +199,8 @@ def write_fixture_capture(
                                          rng.normal(0, position_noise)])
             q_noisy = quat_from_yaw_pitch_roll(
                 yaw_w + np.radians(rng.normal(0, yaw_noise_deg)) if yaw_noise_deg else yaw_w,
-                shot_pitch, 0.0,
+                shot_pitch + (np.radians(rng.normal(0, tilt_noise_deg)) if tilt_noise_deg else 0.0),
+                np.radians(rng.normal(0, tilt_noise_deg)) if tilt_noise_deg else 0.0,
             )
             frames.append({
                 "id": fid, "image": f"images/{fid}.png", "room": room.id, "kind": kind,

@@ -49,6 +49,18 @@ would measure as a drift rate, badly), and the ceiling is used only when two roo
 measure it. It assumes one ceiling height for the storey
 (rooms that differ are down-weighted by the Huber weights). A learned boundary that stops at
 furniture measures ``T_k`` too low, but alike in most photos, which ``T`` absorbs.
+
+Each photo's own pose errors may be modelled too (``prior_tilt``, ``prior_shift``): gravity a
+fraction of a degree off tilts its rays, which moves a wall ``D`` metres away by about
+``(D**2 + h**2) / h`` times the tilt (centimetres at 5 m for 0.3 degrees), plus its own yaw
+and position jitter. These terms enter the same linear model (rows binned along each wall so
+a tilt's bend is seen), and :func:`correct_photo_errors` removes what they found from the
+photo's points before the room is fitted. Two tilts can mimic any pair of wall shifts of a
+corner photo, so a height error that all of a room's photos share (an offset without a trend,
+a jump of the tracking) would be spread into their tilts if the room's prior held it near the
+trend: the walls-only solve runs first, and the joint solve takes each such room's prior from
+it (its own estimate and standard error); which rooms are let go, and whether a room's own
+evidence suffices, is judged without the per-photo terms.
 """
 
 from __future__ import annotations
@@ -58,11 +70,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from griha.geometry.lines import Line
-from griha.geometry.manhattan import to_manhattan
+from griha.geometry.lines import Line, fit_line_robust
+from griha.geometry.manhattan import from_manhattan, to_manhattan
 from griha.geometry.walls import RoomFitError, WallSegment, fit_room_rectangle
 
-__all__ = ["FloorCalibration", "scale_segments", "calibrate_floors"]
+__all__ = ["FloorCalibration", "scale_segments", "correct_photo_errors", "calibrate_floors"]
 
 
 @dataclass
@@ -76,13 +88,16 @@ class FloorCalibration:
         own: the room's own estimate from its photos alone, offset regression only (metres;
             NaN when none).
         own_std: the standard error of the room's own estimate (metres; NaN or inf when
-            none); with per-photo error terms, of its departure from the trend given its own
-            photos (all other terms marginalised).
+            none); with the ceiling, of its departure from the trend given its own photos
+            (the other rooms' terms marginalised, the per-photo error terms left out).
         walls: walls of the room seen by at least two photos.
         applied: whether the offsets were applied.
         warning: a problem found (weak evidence, refused estimate), or None.
         sigma: metres, the robust residual scale of the capture's wall fit (the photos'
             disagreement left after the calibration).
+        photo_errors: with per-photo error terms, per frame id of the room its estimated
+            ``(yaw, tilt_1, tilt_2, shift_x, shift_y)`` (radians; metres along the Manhattan
+            axes), which :func:`correct_photo_errors` removes; None without them.
     """
 
     offset: float
@@ -93,6 +108,7 @@ class FloorCalibration:
     applied: bool
     warning: str | None = None
     sigma: float = float("nan")
+    photo_errors: dict[str, tuple[float, float, float, float, float]] | None = None
 
 
 def scale_segments(
@@ -125,14 +141,71 @@ def scale_segments(
     return out
 
 
+def photo_error_shift(
+    rel: NDArray, h: float, errors: tuple[float, float, float, float, float]
+) -> NDArray:
+    """How a photo's own pose errors move its floor points (linearised).
+
+    Args:
+        rel: (N, 2) points minus the camera's foot point, Manhattan frame, metres.
+        h: the camera's height above the floor, metres.
+        errors: ``(yaw, tilt_1, tilt_2, shift_x, shift_y)``: radians about the vertical and
+            about two horizontal axes, metres along the Manhattan axes (the parameters of
+            :func:`calibrate_floors` with per-photo terms).
+
+    Returns:
+        (N, 2) displacement of each point, metres: the yaw turns it about the camera, a tilt
+        moves it radially by ``-(D**2 + h**2) / h`` times the tilt's component about the axis
+        across its direction (``D`` its distance), a shift moves it alike.
+    """
+    yaw, t1, t2, sx, sy = errors
+    dist = np.maximum(np.linalg.norm(rel, axis=1), 1e-6)
+    perp = np.stack([-rel[:, 1], rel[:, 0]], 1)
+    radial = -(dist**2 + h**2) / h * (t1 * -rel[:, 1] + t2 * rel[:, 0]) / dist
+    return yaw * perp + rel / dist[:, None] * radial[:, None] + np.array([sx, sy])
+
+
+def correct_photo_errors(
+    segments: list[WallSegment], heights: dict[str, float], theta: float,
+    errors: dict[str, tuple[float, float, float, float, float]],
+) -> list[WallSegment]:
+    """Segments with each photo's estimated own pose errors removed (:func:`photo_error_shift`).
+
+    Args:
+        segments: wall segments (plan metres), as the calibration saw them (before
+            :func:`scale_segments`).
+        heights: per frame id, the camera height above the floor (metres).
+        theta: Manhattan angle of the calibration, radians.
+        errors: per frame id ``(yaw, tilt_1, tilt_2, shift_x, shift_y)``; frames absent are
+            left as they are.
+
+    Returns:
+        New segments (lines refitted, cameras moved by the shift); the inputs are unchanged.
+    """
+    out = []
+    for s in segments:
+        e = errors.get(s.frame)
+        if e is None:
+            out.append(s)
+            continue
+        pm, cm = to_manhattan(s.points, theta), to_manhattan(s.camera, theta)
+        pm = pm - photo_error_shift(pm - cm, heights[s.frame], e)
+        cam = from_manhattan(cm - np.array(e[3:]), theta)
+        p = from_manhattan(pm, theta)
+        out.append(WallSegment(s.frame, s.label, p, cam, fit_line_robust(p), s.axis))
+    return out
+
+
 def _rows(segments: list[WallSegment], scaled: list[WallSegment], heights: dict[str, float],
-          theta: float, bins: int = 1, support: str = "points") -> list[tuple]:
+          theta: float, bins: int = 1, support: str = "points",
+          cache: dict | None = None) -> list[tuple]:
     """Rows ``(wall, frame, o, a, weight, j_yaw, j_tilt_1, j_tilt_2)`` at delta 0.
 
     One row per bin of each photo's segment on each wall seen by two photos or more (``bins``
     stretches along the wall; the weights make each photo count once per wall): the bin's
     offset ``o``, the height ratio ``a`` and the offset's derivatives for the photo's yaw and
-    tilt errors (radians).
+    tilt errors (radians). ``cache``: a dict kept between calls on the same segments and
+    heights (a segment's rows depend on its wall's axis only, not on the grouping).
     """
     fit = fit_room_rectangle(scaled, theta, support=support)
     src = {(s.frame, s.label): s for s in segments}
@@ -141,6 +214,10 @@ def _rows(segments: list[WallSegment], scaled: list[WallSegment], heights: dict[
         ax = wall.axis
         per_frame: dict[str, list[tuple]] = {}
         for s in wall.segments:
+            key = (s.frame, s.label, ax, bins)
+            if cache is not None and key in cache:
+                per_frame.setdefault(s.frame, []).extend(cache[key])
+                continue
             s0 = src[(s.frame, s.label)]
             pm = to_manhattan(s0.points, theta)
             cm = to_manhattan(s0.camera, theta)
@@ -149,6 +226,7 @@ def _rows(segments: list[WallSegment], scaled: list[WallSegment], heights: dict[
             a = (o_all - cm[1 - ax]) / h
             nb = max(1, min(bins, len(pm) // 4))
             order = np.argsort(pm[:, ax])
+            vals = []
             for chunk in np.array_split(order, nb):
                 q = pm[chunk]
                 o = float(np.median(q[:, 1 - ax])) if nb > 1 else o_all
@@ -157,8 +235,11 @@ def _rows(segments: list[WallSegment], scaled: list[WallSegment], heights: dict[
                 dist = max(float(np.linalg.norm(v)), 1e-6)
                 rot = np.array([-v[1], v[0]])
                 radial = -(dist**2 + h**2) / h * (v[1 - ax] / dist)
-                per_frame.setdefault(s.frame, []).append(
-                    (o, a, float(rot[1 - ax]), radial * -v[1] / dist, radial * v[0] / dist))
+                vals.append((o, a, float(rot[1 - ax]), radial * -v[1] / dist,
+                             radial * v[0] / dist))
+            if cache is not None:
+                cache[key] = vals
+            per_frame.setdefault(s.frame, []).extend(vals)
         if len(per_frame) < 2:
             continue
         for fid, vals in per_frame.items():  # each photo once per wall
@@ -172,7 +253,9 @@ def _centre(x: NDArray, g: NDArray, w: NDArray, n: int) -> NDArray:
     sw = np.maximum(np.bincount(g, w, n), 1e-12)
     if x.ndim == 1:
         return x - (np.bincount(g, w * x, n) / sw)[g]
-    return np.stack([_centre(x[:, j], g, w, n) for j in range(x.shape[1])], 1)
+    one_hot = np.zeros((len(g), n))
+    one_hot[np.arange(len(g)), g] = 1.0
+    return x - ((one_hot.T @ (w[:, None] * x)) / sw[:, None])[g]
 
 
 def calibrate_floors(
@@ -251,12 +334,76 @@ def calibrate_floors(
         ``(offsets, calibrations)``: per frame id the floor offset to apply (metres; frames of
         rooms without evidence absent), and per room its :class:`FloorCalibration`.
     """
+    kw = dict(path=path, prior_offset=prior_offset, prior_rate=prior_rate,
+              prior_room=prior_room, prior_slide=prior_slide, max_std=max_std,
+              release_std=release_std, tilt_bins=tilt_bins, max_offset=max_offset,
+              huber=huber, min_sigma=min_sigma, rounds=rounds, support=support,
+              ceiling_sigma=ceiling_sigma, ceiling_tilt=ceiling_tilt,
+              ceiling_photo_sigma=ceiling_photo_sigma)
+    if prior_tilt <= 0 and prior_shift <= 0:
+        return _solve(rooms, heights, theta, ceilings=ceilings, **kw)[:2]
+    # the per-photo terms mimic a height error that a room's photos agree on (a jump of the
+    # tracking, or any offset without a trend) well enough to take it up: the walls-only solve
+    # gives such a room's prior, its own estimate and standard error (the other rooms keep
+    # their prior about the trend, so the joint solve still corrects what the photos' own
+    # errors made of the walls-only solution)
+    cache: dict = {}
+    first, _, dep = _solve(rooms, heights, theta, ceilings=ceilings, row_cache=cache, **kw)
+    # one round: the walls are grouped with the walls-only offsets
+    return _solve(rooms, heights, theta, ceilings=ceilings, prior_tilt=prior_tilt,
+                  prior_shift=prior_shift, room_prior=dep, row_cache=cache, start=first,
+                  **{**kw, "rounds": 1})[:2]
+
+
+def _solve(
+    rooms: dict[str, list[WallSegment]],
+    heights: dict[str, float],
+    theta: float,
+    *,
+    path: dict[str, float] | None = None,
+    prior_offset: float = 0.03,
+    prior_rate: float = 0.01,
+    prior_room: float = 0.01,
+    prior_slide: float = 0.01,
+    max_std: float = 0.04,
+    release_std: float = 0.01,
+    prior_tilt: float = 0.0,
+    prior_shift: float = 0.0,
+    tilt_bins: int = 6,
+    max_offset: float = 0.4,
+    huber: float = 0.03,
+    min_sigma: float = 0.005,
+    rounds: int = 3,
+    support: str = "points",
+    ceilings: dict[str, tuple[float, float, float]] | None = None,
+    ceiling_sigma: float = 0.015,
+    ceiling_tilt: float = 0.005,
+    ceiling_photo_sigma: float = 0.0,
+    room_prior: dict[str, tuple[float, float]] | None = None,
+    row_cache: dict | None = None,
+    start: dict[str, float] | None = None,
+) -> tuple[dict[str, float], dict[str, FloorCalibration]]:
+    """One solve of the model of :func:`calibrate_floors` (its arguments and returns).
+
+    Args (besides those of :func:`calibrate_floors`):
+        room_prior: per room, a Gaussian prior ``(mean, standard deviation)`` (metres) of
+            its departure from the trend (its offset without a trend) instead of the usual.
+        row_cache: the segments' rows, kept between solves of the same segments.
+        start: per frame id, the offsets the walls are first grouped with (metres).
+
+    Returns:
+        ``(offsets, calibrations, room_priors)``: the first two as :func:`calibrate_floors`;
+        ``room_prior`` for a later solve: for the rooms let go from the trend (all without a
+        trend) whose own photos measure them, their departure and its standard error.
+    """
     names = list(rooms)
+    row_cache = {} if row_cache is None else row_cache
     trend = path is not None and len(names) > 1
-    offsets: dict[str, float] = {}
+    offsets: dict[str, float] = dict(start or {})
     cals: dict[str, FloorCalibration] = {}
     failed: dict[str, str] = {}
     own_strong = np.zeros(len(names), bool)  # rooms that may leave the trend (last round)
+    dep: dict[str, tuple[float, float]] = {}
     for _ in range(rounds):
         rows: list[tuple[int, int, str, float, float, int]] = []  # wall, room, frame, o, a, ax
         n_walls = 0
@@ -266,7 +413,8 @@ def calibrate_floors(
             segs = rooms[room]
             try:
                 rr = _rows(segs, scale_segments(segs, heights, offsets), heights, theta,
-                           bins=tilt_bins if prior_tilt > 0 else 1, support=support)
+                           bins=tilt_bins if prior_tilt > 0 else 1, support=support,
+                           cache=row_cache)
             except RoomFitError as exc:
                 failed[room] = f"floor calibration skipped: {exc}"
                 continue
@@ -308,9 +456,9 @@ def calibrate_floors(
                 ceil_var = []
         is_ceil = np.arange(len(rows)) >= n_wall_rows
         wall = ~is_ceil
-        # with per-photo terms or the ceiling, a room's own evidence is what the data tell about
-        # its departure from the trend with all other terms marginalised
-        marginal = prior_tilt > 0 or prior_shift > 0 or bool(is_ceil.any())
+        # with the ceiling, a room's own evidence is what the data tell about its departure
+        # from the trend with the other rooms' terms marginalised (not the per-photo terms)
+        marginal = bool(is_ceil.any())
         g = np.array([x[0] for x in rows])
         room_of = np.array([x[1] for x in rows])
         o = np.array([x[3] for x in rows])
@@ -333,6 +481,7 @@ def calibrate_floors(
             X[np.arange(len(rows)), 2 + n_r + 2 * room_of + coord] = np.where(
                 is_ceil, 0.0, sp_all - s_mean[room_of])
             prior = np.concatenate([prior, np.full(2 * n_r, prior_slide)])
+        n_core = X.shape[1]  # the per-photo terms' columns follow
         base = np.array([x[6] for x in rows])
         photos = sorted({x[2] for x in rows[:n_wall_rows]})  # the ceiling rows are rooms'
         col = {f: k for k, f in enumerate(photos)}
@@ -348,17 +497,22 @@ def calibrate_floors(
                 T[i, 2 * col[x[2]] + x[5]] = 1.0
             X = np.concatenate([X, T], 1)
             prior = np.concatenate([prior, np.full(2 * len(photos), prior_shift)])
+        n_per = X.shape[1] - n_core
         # the ceiling rows' variance: the storey's ceiling, plus the photos' tilt jitter and
         # own errors averaged over the room's photos
         c_var = np.concatenate([np.ones(n_wall_rows), ceil_var])
         wts = base.copy()
         sigma = min_sigma
         pr = prior.copy()
+        mu = np.zeros(len(pr))  # the prior's centre
+        pinned = np.array([room in (room_prior or {}) for room in names])
+        for r in np.flatnonzero(pinned):
+            mu[2 + r], pr[2 + r] = room_prior[names[r]]  # type: ignore[index]
         for _ in range(10):
             Xc, oc = _centre(X, g, wts, n_walls), _centre(o, g, wts, n_walls)
             iv = wts / np.where(is_ceil, c_var, sigma**2)  # inverse variances
             H = (Xc * iv[:, None]).T @ Xc + np.diag(1.0 / pr**2)
-            theta_hat = np.linalg.solve(H, (Xc * iv[:, None]).T @ oc)
+            theta_hat = np.linalg.solve(H, (Xc * iv[:, None]).T @ oc + mu / pr**2)
             res = oc - Xc @ theta_hat
             if trend:
                 # a room far off the trend (a jump of the tracking) is let go (Cauchy), if its
@@ -370,13 +524,19 @@ def calibrate_floors(
                                     for mr in (wall & (room_of == r) for r in range(n_r))])
                     strong = sigma / np.sqrt(np.maximum(sxx, 1e-12)) <= release_std
                 pr[2:2 + n_r] = np.where(
-                    strong, prior_room * np.sqrt(1.0 + (u / (2.0 * prior_room)) ** 2),
-                    prior_room)
+                    pinned, pr[2:2 + n_r], np.where(
+                        strong, prior_room * np.sqrt(1.0 + (u / (2.0 * prior_room)) ** 2),
+                        prior_room))
             hub = np.where(is_ceil, 2.0 * np.sqrt(c_var), huber)
             wts = base * np.where(np.abs(res) <= hub, 1.0, hub / np.maximum(np.abs(res), 1e-12))
             dof = max(float(base[wall].sum()) - len(set(g[wall].tolist())) - 1, 1.0)
             sigma = max(float(np.sqrt(np.sum(wts[wall] * res[wall]**2) / dof)), min_sigma)
         cov = np.linalg.inv(H)
+        # a room's own evidence is judged without the per-photo terms: they refine the
+        # estimate, but mimic a room-wide height error closely enough that, marginalised, a
+        # room's own photos would no longer measure one (a height error moves a wall D metres
+        # away by D / h, a tilt by (D**2 + h**2) / h)
+        cov_core = np.linalg.inv(H[:n_core, :n_core])
         new: dict[str, float] = {}
         for r, room in enumerate(names):
             if room in failed:
@@ -390,16 +550,16 @@ def calibrate_floors(
             c[0], c[1], c[2 + r] = 1.0, float(sp.mean()), 1.0
             std = float(np.sqrt(c @ cov @ c))
             # the room's own estimate: its rows alone, offset regression only; its standard
-            # error from the residual scale, or, with per-photo error terms (whose binned rows
-            # make the residual scale too small), what the data tell about the room's
-            # departure from the trend with all other terms marginalised and its prior left out
+            # error from the residual scale, or, with the ceiling rows, what the data tell about
+            # the room's departure from the trend with the other terms of the walls-and-ceiling
+            # model marginalised and its prior left out
             if m.any():
                 da = _centre(a[m], g[m], wts[m], n_walls)
                 do = _centre(o[m], g[m], wts[m], n_walls)
                 sxx = float(np.sum(wts[m] * da * da))
                 own = float(np.sum(wts[m] * da * do) / sxx) if sxx > 1e-12 else np.nan
                 if marginal:
-                    info = 1.0 / cov[2 + r, 2 + r] - 1.0 / pr[2 + r] ** 2
+                    info = 1.0 / cov_core[2 + r, 2 + r] - 1.0 / pr[2 + r] ** 2
                     own_std = 1.0 / np.sqrt(info) if info > 1e-9 and sxx > 1e-12 else np.inf
                 else:
                     own_std = sigma / np.sqrt(sxx) if sxx > 1e-12 else np.inf
@@ -425,9 +585,24 @@ def calibrate_floors(
                            f"beyond +-{100 * max_offset:.0f} cm")
                 d = {}
             new.update(d)
+            if (not trend or own_strong[r]) and np.isfinite(own_std) and d:
+                dep[room] = (float(theta_hat[2 + r]), float(own_std))
+            else:
+                dep.pop(room, None)
+            errs = None
+            if n_per and d:  # the photos' own errors, where the offsets are applied
+                errs = {}
+                for f in fids:
+                    e = np.zeros(5)
+                    if f in col and prior_tilt > 0:
+                        e[:3] = theta_hat[n_core + 3 * col[f]:n_core + 3 * col[f] + 3]
+                    if f in col and prior_shift > 0:
+                        k0 = n_core + (3 * len(photos) if prior_tilt > 0 else 0) + 2 * col[f]
+                        e[3:] = theta_hat[k0:k0 + 2]
+                    errs[f] = tuple(float(v) for v in e)
             cals[room] = FloorCalibration(float(np.mean(list(d.values()))) if d else 0.0,
                                           std, own, float(own_std), walls, bool(d), warning,
-                                          sigma)
+                                          sigma, errs)
         done = all(abs(new.get(f, 0.0) - offsets.get(f, 0.0)) < 1e-4
                    for f in set(new) | set(offsets))
         offsets = new
@@ -440,4 +615,4 @@ def calibrate_floors(
             cals[room] = FloorCalibration(0.0, np.nan, np.nan, np.nan, 0, False,
                                           "floor calibration skipped: no wall is seen by two "
                                           "photos")
-    return offsets, cals
+    return offsets, cals, dep

@@ -3,8 +3,16 @@
 import numpy as np
 import pytest
 
+from griha.geometry.camera import quat_from_yaw_pitch_roll
 from griha.geometry.fixtures import l_building, square_room, write_fixture_capture
-from griha.geometry.floorcal import calibrate_floors, scale_segments
+from griha.geometry.floorcal import (
+    calibrate_floors,
+    correct_photo_errors,
+    photo_error_shift,
+    scale_segments,
+)
+from griha.geometry.manhattan import to_manhattan
+from griha.geometry.projection import intersect_floor
 from griha.geometry.walls import segment_from_points
 from griha.io import read_capture, read_plan
 from griha.metrics.plan import score_plan
@@ -175,3 +183,49 @@ def test_the_ceiling_measures_a_drifted_room(tmp_path, protocol):
     assert abs(by_id["a"]) < 0.015 and abs(by_id["c"]) < 0.015
     # measured: 5.75 -> 1.90 % (symmetric), 3.53 -> 0.70 % (varied)
     assert score_plan(level.plan, gt).area_mape < 2.0 < score_plan(walls.plan, gt).area_mape - 1
+
+
+def test_a_photo_error_moves_floor_points_as_its_pitched_pose_does():
+    """The linearised tilt displacement against re-intersecting the rays with a pitched pose."""
+    K = np.array([[200.0, 0.0, 160.0], [0.0, 200.0, 120.0], [0.0, 0.0, 1.0]])
+    cam, h, yaw = np.array([0.5, -0.3]), 1.5, 0.4
+    t_world = np.array([cam[0], h, -cam[1]])
+    uv = np.stack(np.meshgrid(np.arange(20, 300, 40.0), np.arange(130, 240, 20.0)), -1)
+    uv = uv.reshape(-1, 2)
+    level, ok = intersect_floor(uv, K, t_world, quat_from_yaw_pitch_roll(yaw, -0.2, 0.0), 0.0)
+    for dp in (0.003, -0.003):
+        pitched, ok2 = intersect_floor(uv, K, t_world,
+                                       quat_from_yaw_pitch_roll(yaw, -0.2 + dp, 0.0), 0.0)
+        m = ok & ok2
+        moved = pitched[m] - level[m]
+        # the photo's azimuth from the level points: pitched up by dp, every ray's depression
+        # falls by dp, the tilt vector dp * (d_y, -d_x) about the plan's axes
+        d = np.median(level[m] - cam, axis=0)
+        d /= np.linalg.norm(d)
+        errors = (0.0, dp * d[1], -dp * d[0], 0.0, 0.0)
+        predicted = photo_error_shift(level[m] - cam, h, errors)
+        assert np.abs(moved).max() > 0.02  # far points move by centimetres
+        # measured: points move by up to 8.3 cm, the prediction is off by at most 0.7 cm
+        assert np.abs(moved - predicted).max() < 0.15 * np.abs(moved).max()
+    seg = segment_from_points("a", 3, level[ok], cam)
+    (back,) = correct_photo_errors([seg], {"a": h}, 0.3, {"a": (0.01, 0.002, -0.001, 0.02, 0.0)})
+    shifted = photo_error_shift(to_manhattan(seg.points - cam, 0.3), h,
+                                (0.01, 0.002, -0.001, 0.02, 0.0))
+    assert to_manhattan(back.points, 0.3) == pytest.approx(
+        to_manhattan(seg.points, 0.3) - shifted)
+    assert to_manhattan(back.camera, 0.3) == pytest.approx(to_manhattan(cam, 0.3) - [0.02, 0])
+
+
+def test_per_photo_tilt_errors_are_taken_out(tmp_path):
+    """Gravity 0.3 degrees off per photo (pitch and roll) bends far walls by centimetres; the
+    calibration's per-photo terms (on by default with true layouts) take most of it out
+    (measured on seeds 0-5 of this fixture: better on all six, 1.0-9.2 % -> 0.1-2.6 % area)."""
+    root = write_fixture_capture(tmp_path / "cap", l_building(), stand_jitter=0.3,
+                                 height_jitter=0.25, seed=0, tilt_noise_deg=0.3)
+    capture = read_capture(root)
+    gt = read_plan(root / "ground_truth.json")
+    off = score_plan(make_plan(capture, options=PlanOptions(floor_tilt=False)).plan, gt)
+    result = make_plan(capture)
+    on = score_plan(result.plan, gt)
+    assert all(r.floor.photo_errors for r in result.rooms)
+    assert on.area_mape < 0.6 * off.area_mape, (off.area_mape, on.area_mape)  # 4.06 -> 1.70
