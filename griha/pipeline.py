@@ -34,6 +34,7 @@ from griha.geometry.boundary import (
     FLOOR,
     floor_boundary_edges,
     floor_boundary_pixels,
+    wall_wall_edges,
 )
 from griha.geometry.ceiling import (
     ceiling_lower_boundary,
@@ -57,7 +58,7 @@ from griha.geometry.floorcal import (
     correct_photo_errors,
     scale_segments,
 )
-from griha.geometry.lines import Line
+from griha.geometry.lines import Line, rotation_2d
 from griha.geometry.manhattan import dominant_direction
 from griha.geometry.polygons import (
     align_to_boundary,
@@ -72,6 +73,7 @@ from griha.geometry.projection import (
     camera_height_from_depth,
     estimate_floor_y,
     intersect_floor,
+    vertical_edge_direction,
 )
 from griha.geometry.runs import floor_upper_boundary, split_axis_runs
 from griha.geometry.walls import (
@@ -340,6 +342,9 @@ class PlanOptions:
     ceiling_tilt: float = 0.005
     ceiling_photo_sigma: float | None = None
     upright: bool = True
+    corner_rays: bool = True
+    corner_adjust: bool | None = False
+    corner_ray_sd: float = 0.01
 
     def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
         """The options with method (and layout source) defaults filled in."""
@@ -414,6 +419,8 @@ class FrameObservation:
             derivatives for the photo's tilt, ``(T, dT/dt_1, dT/dt_2)`` (metres, metres per
             radian, see :func:`griha.geometry.ceiling.photo_ceiling_height`; None: too few
             pairs).
+        corner_rays: floor-plane: (2,) unit plan directions from the camera to the vertical
+            corner edges where two walls of its layout meet.
         warnings: problems with this photo.
     """
 
@@ -428,6 +435,7 @@ class FrameObservation:
     ceiling_height: float | None = None
     ceiling_only: int = 0
     ceiling_measured: tuple[float, float, float] | None = None
+    corner_rays: list[NDArray[np.float64]] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
 
     @property
@@ -766,6 +774,10 @@ def observe_frames(
                 if seg is not None:
                     o.segments.append(seg)
             o.points = np.concatenate(parts) if parts else np.zeros((0, 2))
+            for uv in wall_wall_edges(lab).values():
+                d = vertical_edge_direction(uv, K, q)
+                if d is not None:
+                    o.corner_rays.append(d)
             if not o.segments:
                 o.warnings.append(
                     f"{f.id}: no wall-floor boundary visible; photo skipped"
@@ -1196,9 +1208,14 @@ def solve_rooms(
                 rep.floor = floor_cals.get(room)
                 if rep.floor is not None and rep.floor.warning:
                     rep.warnings.append(f"room {room!r}: {rep.floor.warning}")
+                rays = [(np.array([o.frame.pose.t[0], -o.frame.pose.t[2]]),
+                         rotation_2d(-o.yaw_correction) @ d)
+                        for o in room_obs for d in o.corner_rays] if options.corner_rays else []
                 fit = fit_room_rectangle(segs, theta, fixed_directions=options.local,
                                          fill_missing=bool(options.resplit_walls),
-                                         support=options.wall_support)
+                                         support=options.wall_support, corner_rays=rays,
+                                         corner_adjust=bool(options.corner_adjust),
+                                         ray_sd=options.corner_ray_sd)
                 rep.polygon, rep.frames = ensure_ccw(fit.polygon), fit.frames
                 rep.segments = segs
                 rep.warnings.extend(fit.warnings)

@@ -19,6 +19,7 @@ __all__ = [
     "floor_boundary_edges",
     "floor_boundary_pixels",
     "wall_side_boundary_pixels",
+    "wall_wall_edges",
     "check_layout",
 ]
 
@@ -181,4 +182,37 @@ def wall_side_boundary_pixels(
         pts = np.stack([u[m], v[m]], axis=-1).astype(np.int64)
         order = np.lexsort((pts[:, 1], pts[:, 0]))
         result[int(label)] = pts[order]
+    return result
+
+
+def wall_wall_edges(
+    labels: NDArray[np.integer], min_rows: int = 10
+) -> dict[tuple[int, int], NDArray[np.float64]]:
+    """Where two walls meet side by side: the image of the room's vertical corner edge.
+
+    Args:
+        labels: (H, W) contract label map.
+        min_rows: pairs of walls that meet in fewer image rows are left out.
+
+    Returns:
+        ``(left label, right label)`` -> (N, 2) float64 points ``(u, v)`` on the edge, one per
+        row where the two walls are horizontal neighbours, at the pixel border between them
+        (``u + 0.5``), sorted by ``v``.
+
+    >>> lab = np.array([[3, 3, 4], [3, 4, 4], [1, 1, 1]], np.uint8)
+    >>> {k: v.tolist() for k, v in wall_wall_edges(lab, min_rows=2).items()}
+    {(3, 4): [[1.5, 0.0], [0.5, 1.0]]}
+    """
+    lab = check_layout(labels)
+    a, b = lab[:, :-1], lab[:, 1:]
+    hit = (a >= FIRST_WALL) & (b >= FIRST_WALL) & (a != b)
+    v, u = np.nonzero(hit)
+    result: dict[tuple[int, int], NDArray[np.float64]] = {}
+    pairs = a[v, u].astype(np.int64) * 256 + b[v, u]
+    for key in np.unique(pairs):
+        m = pairs == key
+        if len(np.unique(v[m])) < min_rows:
+            continue
+        pts = np.stack([u[m] + 0.5, v[m]], axis=-1).astype(np.float64)
+        result[(int(key) // 256, int(key) % 256)] = pts[np.argsort(pts[:, 1], kind="stable")]
     return result

@@ -27,6 +27,7 @@ __all__ = [
     "estimate_floor_y",
     "camera_height_from_depth",
     "horizontal_ray",
+    "vertical_edge_direction",
 ]
 
 #: Smallest downward component of a unit ray that is intersected with the floor; rays closer
@@ -237,3 +238,37 @@ def horizontal_ray(
         raise ValueError("pixel ray is vertical: it has no direction in the plan")
     t = np.asarray(translation, dtype=np.float64)
     return np.array([t[0], -t[2]]), h / n
+
+
+def vertical_edge_direction(
+    uv: ArrayLike, K: ArrayLike, rotation: ArrayLike
+) -> NDArray[np.float64] | None:
+    """The plan direction from the camera to a vertical 3-D line seen at pixels ``uv``.
+
+    Every point of a vertical line has the same azimuth from the camera, whatever its height,
+    so each pixel's ray gives it; the median over the pixels (relative to their mean
+    direction) is robust to a few stray ones.
+
+    Args:
+        uv: (N, 2) pixels on the line's image.
+        K: (3, 3) intrinsics.
+        rotation: (4,) camera-to-world quaternion.
+
+    Returns:
+        (2,) unit plan direction, or None without pixels.
+
+    >>> K = np.array([[100.0, 0, 50], [0, 100, 50], [0, 0, 1]])
+    >>> d = vertical_edge_direction([[50, 10], [50, 90]], K, [0, 0, 0, 1])  # looking along -Z
+    >>> np.round(d, 6).tolist()  # plan y = -Z: straight ahead is +y
+    [0.0, 1.0]
+    """
+    uv = np.asarray(uv, dtype=np.float64).reshape(-1, 2)
+    if len(uv) == 0:
+        return None
+    d = pixel_rays_world(uv, K, rotation)
+    h = np.stack([d[:, 0], -d[:, 2]], 1)
+    mean = h.mean(0)
+    base = float(np.arctan2(mean[1], mean[0]))
+    ang = np.angle(np.exp(1j * (np.arctan2(h[:, 1], h[:, 0]) - base)))
+    a = base + float(np.median(ang))
+    return np.array([np.cos(a), np.sin(a)])

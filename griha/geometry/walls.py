@@ -27,6 +27,7 @@ __all__ = [
     "photo_yaw_correction",
     "correct_photo_yaw",
     "fit_room_rectangle",
+    "adjust_to_corner_rays",
     "photo_offset",
 ]
 
@@ -189,6 +190,10 @@ def fit_room_rectangle(
     merge_distance: float = 0.3,
     fill_missing: bool = False,
     support: str = "points",
+    corner_rays: list[tuple[NDArray[np.float64], NDArray[np.float64]]] | None = None,
+    corner_adjust: bool = False,
+    wall_sd: float = 0.05,
+    ray_sd: float = 0.01,
 ) -> RoomFit:
     """Fit a rectangular room to all of its photos' wall segments together.
 
@@ -216,6 +221,18 @@ def fit_room_rectangle(
             room's boundary points across that axis (for learned layouts, whose boundaries
             are often split into the wrong walls), with a warning; only with
             ``fixed_directions``.
+        corner_rays: with ``fill_missing``, ``(camera, direction)`` plan rays (metres, unit
+            vector) towards the room's vertical corner edges that photos show (where two walls
+            meet in their layouts). A side without a wall is placed where such rays meet the
+            neighbouring walls that were found, on its side of the cameras (the median), and
+            only without such a ray at the percentile.
+        corner_adjust: with ``corner_rays`` and ``fixed_directions``, adjust the four walls
+            so that the rectangle's corners also lie on the rays (weighted least squares,
+            Huber weights; see :func:`adjust_to_corner_rays`): camera positions and corner
+            azimuths measure the room's shape independently of the floor boundary.
+        wall_sd: metres, ``corner_adjust``: the standard deviation of a wall's offset from one
+            photo (or the spread of its photos' offsets, if larger).
+        ray_sd: radians, ``corner_adjust``: the standard deviation of a corner ray's azimuth.
 
     Returns:
         The :class:`RoomFit`.
@@ -299,6 +316,13 @@ def fit_room_rectangle(
         for (ax, side), name in names.items():
             if (ax, side) in walls:
                 continue
+            cands = _corner_ray_offsets(corner_rays or [], walls, ax, side, centre, theta)
+            if cands:
+                off = float(np.median(cands))
+                walls[(ax, side)] = Wall(ax, off, [], float("nan"))
+                warnings.append(f"{name} side: no wall segment; placed where {len(cands)} "
+                                "photo(s) see the room's corners on the neighbouring walls")
+                continue
             c = allp[:, 1 - ax]
             beyond = c[(c - centre[1 - ax]) * side > 0]
             if len(beyond) < 8:
@@ -313,6 +337,11 @@ def fit_room_rectangle(
             f"no wall found on the {', '.join(missing)} side(s) of the room "
             f"({len(used)} usable wall segments)"
         )
+    if corner_adjust and corner_rays and fixed_directions:
+        n_used = adjust_to_corner_rays(walls, corner_rays, theta, wall_sd=wall_sd,
+                                       ray_sd=ray_sd)
+        if n_used:
+            warnings.append(f"walls adjusted to {n_used} photo(s)' corner rays")
     b, r, t, lf = walls[(0, -1)], walls[(1, 1)], walls[(0, 1)], walls[(1, -1)]
     if fixed_directions:
         rect_m = np.array(
@@ -330,6 +359,116 @@ def fit_room_rectangle(
         raise RoomFitError("walls cross: the fitted rectangle is empty")
     frames = sorted({s.frame for s in used})
     return RoomFit(polygon=polygon, walls=[b, r, t, lf], frames=frames, warnings=warnings)
+
+
+def adjust_to_corner_rays(
+    walls: dict[tuple[int, int], Wall],
+    rays: list[tuple[NDArray[np.float64], NDArray[np.float64]]],
+    theta: float,
+    *,
+    wall_sd: float = 0.05,
+    ray_sd: float = 0.01,
+    max_angle_deg: float = 10.0,
+    huber: float = 2.0,
+) -> int:
+    """Move a rectangle's four walls so that its corners also lie on the photos' corner rays.
+
+    Unknowns: the offsets ``X0, X1`` (left, right) and ``Y0, Y1`` (bottom, top), Manhattan
+    frame. Each wall's own offset is an observation with standard deviation ``max(wall_sd,
+    spread / 2) / sqrt(photos)`` (1 m for a wall placed without segments). A ray from camera
+    ``p`` along unit ``d`` (Manhattan frame) is assigned to the corner ``(X, Y)`` nearest to
+    it in angle (within ``max_angle_deg``, in front of the camera); the corner's distance
+    from the ray, ``d_x (Y - p_y) - d_y (X - p_x)``, is linear in two offsets, with standard
+    deviation ``ray_sd`` times the corner's distance (at least 0.5 m). Solved by iteratively
+    reweighted least squares (Huber at ``huber`` standard deviations). Changes ``walls`` in
+    place.
+
+    Returns:
+        The number of rays used (0: nothing changed).
+    """
+    keys = [(1, -1), (1, 1), (0, -1), (0, 1)]  # X0, X1, Y0, Y1
+    if any(k not in walls for k in keys):
+        return 0
+    o0 = np.array([walls[k].offset for k in keys])
+    rows, rhs, sds = [], [], []
+    for i, k in enumerate(keys):
+        w = walls[k]
+        n = len({sg.frame for sg in w.segments})
+        sd = max(wall_sd, 0.5 * w.spread if np.isfinite(w.spread) else 0.0) / np.sqrt(n) \
+            if n else 1.0
+        row = np.zeros(4)
+        row[i] = 1.0
+        rows.append(row)
+        rhs.append(o0[i])
+        sds.append(sd)
+    n_wall = len(rows)
+    max_angle = np.radians(max_angle_deg)
+    for cam, d in rays:
+        p, dm = to_manhattan(cam, theta), to_manhattan(d, theta)
+        best = None
+        for ix in (0, 1):
+            for iy in (2, 3):
+                v = np.array([o0[ix], o0[iy]]) - p
+                along = float(v @ dm)
+                if along <= 0:
+                    continue
+                ang = float(np.arctan2(abs(dm[0] * v[1] - dm[1] * v[0]), along))
+                if ang <= max_angle and (best is None or ang < best[0]):
+                    best = (ang, ix, iy, float(np.linalg.norm(v)))
+        if best is None:
+            continue
+        _, ix, iy, dist = best
+        row = np.zeros(4)
+        row[ix], row[iy] = -dm[1], dm[0]
+        rows.append(row)
+        rhs.append(dm[0] * p[1] - dm[1] * p[0])
+        sds.append(ray_sd * max(dist, 0.5))
+    if len(rows) == n_wall:
+        return 0
+    A, b, sd = np.array(rows), np.array(rhs), np.array(sds)
+    w = np.ones(len(b))
+    o = o0.copy()
+    for _ in range(5):
+        iv = w / sd**2
+        o = np.linalg.solve((A * iv[:, None]).T @ A, (A * iv[:, None]).T @ b)
+        z = np.abs(A @ o - b) / sd
+        w = np.where(z <= huber, 1.0, huber / np.maximum(z, 1e-12))
+    if not (o[1] > o[0] and o[3] > o[2]):
+        return 0
+    for i, k in enumerate(keys):
+        walls[k].offset = float(o[i])
+    return len(rows) - n_wall
+
+
+def _corner_ray_offsets(
+    rays: list[tuple[NDArray[np.float64], NDArray[np.float64]]], walls: dict, ax: int,
+    side: int, centre: NDArray[np.float64], theta: float, *, min_angle_deg: float = 20.0,
+) -> list[float]:
+    """Offsets of a missing wall (axis ``ax``, ``side`` of the cameras) from corner rays.
+
+    A corner of the missing wall lies on a neighbouring wall (the other axis, at its offset
+    ``w``); a ray from camera ``p`` along ``d`` reaches that wall's line at ``t = (w - p) / d``
+    (Manhattan coordinates along ``ax``), where the corner's coordinate across ``ax`` is the
+    missing wall's offset. Rays that meet the line behind the camera, at less than
+    ``min_angle_deg``, or on the other side of the cameras are not that corner's.
+    """
+    out = []
+    sin_min = np.sin(np.radians(min_angle_deg))
+    for side_n in (-1, 1):
+        nb = walls.get((1 - ax, side_n))
+        if nb is None:
+            continue
+        for cam, d in rays:
+            p, dm = to_manhattan(cam, theta), to_manhattan(d, theta)
+            if abs(dm[ax]) < sin_min:
+                continue
+            t = (nb.offset - p[ax]) / dm[ax]
+            if t <= 0:
+                continue
+            off = float(p[1 - ax] + t * dm[1 - ax])
+            if (off - centre[1 - ax]) * side > 0:
+                out.append(off)
+    return out
 
 
 def photo_offset(

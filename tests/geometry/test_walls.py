@@ -3,6 +3,7 @@ import pytest
 
 from griha.geometry.walls import (
     RoomFitError,
+    adjust_to_corner_rays,
     correct_photo_yaw,
     fit_room_rectangle,
     photo_yaw_correction,
@@ -110,6 +111,52 @@ def test_fill_missing_places_a_missing_wall_at_the_points_percentile():
     right_only = [s for s in segs if s.points[:, 0].min() > 2.0]
     with pytest.raises(RoomFitError):
         fit_room_rectangle(right_only, 0.0, fill_missing=True)
+
+
+def _ray(cam, corner):
+    d = np.asarray(corner, float) - cam
+    return np.asarray(cam, float), d / np.linalg.norm(d)
+
+
+def test_a_missing_wall_is_placed_where_corner_rays_meet_the_neighbouring_walls():
+    """Room x in [0, 4], y in [0, 3] without its left wall's segments; a photo at (2.5, 1)
+    sees the corner (0, 3) along (-2.5, 2): that ray meets the top wall y = 3 at x = 0."""
+    segs = [s for s in _segments() if not np.allclose(s.points[:, 0], 0.0)]
+    rays = [_ray((2.5, 1.0), (0.0, 3.0)), _ray((2.5, 1.0), (4.0, 3.0))]  # the second: right
+    fit = fit_room_rectangle(segs, 0.0, fill_missing=True, corner_rays=rays)
+    assert fit.polygon[:, 0].min() == pytest.approx(0.0, abs=1e-9)
+    assert any("left side: no wall segment; placed where 1 photo(s) see the room's corners"
+               in w for w in fit.warnings)
+    # a ray that would meet a neighbour behind its camera or on the other side is not used
+    away = [_ray((2.5, 1.0), (4.0, 0.0))]
+    fit = fit_room_rectangle(segs, 0.0, fill_missing=True, corner_rays=away)
+    assert any("percentile" in w for w in fit.warnings)
+
+
+def test_corner_rays_pull_a_wall_that_one_photo_puts_too_far():
+    """Right wall seen by one photo 20 cm too far (x = 4.2, standard deviation 5 cm); two
+    photos near it look along it at the right-hand corners (4, 0) and (4, 3), 2.8 m away
+    (sd 2.8 cm each, almost all of it across x). Hand-worked, without the Huber weights and
+    the small coupling to the top and bottom walls: x = (4.2 / 0.05**2 + 2 * 4.0 / 0.0284**2)
+    / (1 / 0.05**2 + 2 / 0.0284**2) = 4.028; the Huber weights then take the wall's own
+    observation (3.4 sd off) down and bring it closer still (measured: 4.017)."""
+    segs = [s for s in _segments(offsets={(0, "right"): (0.2, 0.0)})
+            if not (s.frame == "f1" and np.allclose(s.points[:, 0], 4.0))]
+    fit0 = fit_room_rectangle(segs, 0.0)
+    assert fit0.polygon[:, 0].max() == pytest.approx(4.2)
+    rays = [_ray((3.7, 0.2), (4.0, 3.0)), _ray((3.7, 2.8), (4.0, 0.0))]
+    fit = fit_room_rectangle(segs, 0.0, corner_rays=rays, corner_adjust=True)
+    xs, ys = fit.polygon[:, 0], fit.polygon[:, 1]
+    assert 4.0 <= xs.max() < 4.03
+    assert xs.min() == pytest.approx(0.0, abs=0.005) and ys.min() == pytest.approx(0.0, abs=0.02)
+    assert ys.max() == pytest.approx(3.0, abs=0.02)
+    assert any("corner rays" in w for w in fit.warnings)
+    # walls that already agree with the rays are left where they are
+    walls = {(w.axis, s): w for w, s in zip(fit_room_rectangle(_segments(), 0.0).walls,
+                                               (-1, 1, 1, -1), strict=True)}
+    assert adjust_to_corner_rays(walls, rays, 0.0) == 2
+    assert [walls[k].offset for k in ((1, -1), (1, 1), (0, -1), (0, 1))] == pytest.approx(
+        [0.0, 4.0, 0.0, 3.0])
 
 
 def test_askew_segments_are_ignored_with_one_warning_per_photo():
