@@ -226,6 +226,23 @@ class PlanOptions:
             the wall, with the room's ceiling height measured from its photos' floor/ceiling
             pairs (see :mod:`griha.geometry.ceiling`). None: on for model layouts (true
             layouts have no hidden boundary).
+        corner_rays: floor-plane: use the photos' corner edges (where two walls of a layout
+            meet side by side, a vertical line whose azimuth from the camera does not depend
+            on heights): a room side without a wall segment is placed where these rays meet
+            its neighbouring walls (:func:`~griha.geometry.walls.fit_room_rectangle`); on the
+            benchmark offices floors with the layout network (``eval/model_plans.py``), 7.27
+            -> 6.47 % area and 5.37 -> 4.02 % aspect MAPE.
+        corner_adjust: with ``corner_rays``, also adjust every room's rectangle so that its
+            corners lie on the rays (least squares against the walls' own offsets,
+            :func:`~griha.geometry.walls.adjust_to_corner_rays`). None: on for the layout
+            network's layouts, whose wall-wall edges are better than their floor boundary
+            (train split, 20 captures per preset: area 3.02 / 4.33 / 4.84 -> 2.82 / 3.84 /
+            4.62 %, aspect 1.20 / 1.92 / 2.14 -> 0.76 / 1.22 / 1.55 %, classrooms / offices /
+            labs; benchmark floors: area 6.03 / 6.47 / 7.72 -> 5.95 / 6.53 / 7.29 %, aspect
+            2.89 / 4.02 / 4.83 -> 2.53 / 2.39 / 2.76 %), off for true layouts (benchmark
+            floors: offices 1.58 -> 1.70 % area).
+        corner_ray_sd: radians, ``corner_adjust``: standard deviation of a corner edge's
+            azimuth (train split: 0.005 and 0.02 no better than 0.01).
         upright: turn photos stored sideways or upside down (by their pose's gravity; a phone
             held in portrait whose app stores the sensor's landscape image and pose) upright
             before the networks and the boundary extraction see them (see
@@ -343,7 +360,7 @@ class PlanOptions:
     ceiling_photo_sigma: float | None = None
     upright: bool = True
     corner_rays: bool = True
-    corner_adjust: bool | None = False
+    corner_adjust: bool | None = None
     corner_ray_sd: float = 0.01
 
     def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
@@ -366,6 +383,8 @@ class PlanOptions:
             floor_tilt=(layout != "model") if self.floor_tilt is None else self.floor_tilt,
             floor_start_prior=(0.03 if layout == "model" else 0.015)
             if self.floor_start_prior is None else self.floor_start_prior,
+            corner_adjust=(layout == "model") if self.corner_adjust is None
+            else self.corner_adjust,
         )
 
 
