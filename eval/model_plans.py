@@ -81,6 +81,22 @@ def collect(roots: Path, splits: list[str], limit: int | None, bench: Path | Non
     return caps
 
 
+def _height_drift(capture, cap_dir: Path) -> dict[str, float]:
+    """Per room, the mean vertical drift (metres) of its photos' poses against the true ones."""
+    import json
+
+    path = Path(cap_dir) / "synth.json"
+    if not path.is_file():
+        return {}
+    true_y = {p["id"]: p["translation"][1] for p in json.loads(path.read_text())["true_poses"]}
+    out = {}
+    for room in capture.rooms:
+        d = [f.pose.t[1] - true_y[f.id] for f in capture.frames_of(room) if f.id in true_y]
+        if d:
+            out[room] = float(np.mean(d))
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     from tqdm import tqdm
 
@@ -116,8 +132,10 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         for source, cap_dir in tqdm(caps, desc=preset):
             capture = read_capture(cap_dir, check_files=False)
+            drift = _height_drift(capture, cap_dir)
             if args.poses == "true":
                 capture = with_true_poses(capture)
+                drift = {room: 0.0 for room in drift}
             for name, opts in variants:
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
@@ -126,10 +144,16 @@ def main(argv: list[str] | None = None) -> int:
                                     weights={"layout": args.layout_weights}
                                     if args.layout_weights else None)
                 s = score_plan(res.plan, capture.ground_truth)
+                # the floor calibration's height error per room: its offset minus the drift
+                herr = [(r.floor.offset if r.floor else 0.0) - drift[r.id] for r in res.rooms
+                        if r.id in drift]
                 rows.append({"preset": preset, "variant": name, "source": source,
                              "poses": args.poses,
                              "capture": str(cap_dir), "area_mape": s.area_mape,
-                             "aspect_mape": s.aspect_mape, "missing_rooms": len(s.missing)})
+                             "aspect_mape": s.aspect_mape, "missing_rooms": len(s.missing),
+                             "height_err_cm": 100 * float(np.mean(herr)) if herr else np.nan,
+                             "height_abs_cm": 100 * float(np.mean(np.abs(herr)))
+                             if herr else np.nan})
     args.out.parent.mkdir(parents=True, exist_ok=True)
     with open(args.out.with_suffix(".csv"), "w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
@@ -148,9 +172,13 @@ def main(argv: list[str] | None = None) -> int:
         f"{', '.join(args.splits)} (at most {args.limit} each)"
         + (" and the cached benchmark floors" if args.bench else "") + ".",
         "",
+        "Floor height error: per room, the floor calibration's offset minus the mean vertical "
+        "drift of its photos' poses (from `synth.json`; positive: rooms shrunk), mean over "
+        "rooms and captures (signed / absolute, cm).",
+        "",
         "| preset | variant | options | captures | area MAPE % | median | 90th pct. "
-        "| aspect MAPE % |",
-        "| --- | --- | --- | ---: | ---: | ---: | ---: | ---: |",
+        "| aspect MAPE % | height error cm |",
+        "| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
     for preset in args.presets:
         for name, opts in variants:
@@ -158,8 +186,11 @@ def main(argv: list[str] | None = None) -> int:
             a = np.array([r["area_mape"] for r in sel])
             b = np.array([r["aspect_mape"] for r in sel])
             spec = ", ".join(f"{k}={v}" for k, v in opts.items()) or "defaults"
+            he = np.nanmean([r["height_err_cm"] for r in sel])
+            ha = np.nanmean([r["height_abs_cm"] for r in sel])
             lines.append(f"| {preset} | {name} | {spec} | {len(sel)} | {a.mean():.2f} | "
-                         f"{np.median(a):.2f} | {np.percentile(a, 90):.2f} | {b.mean():.2f} |")
+                         f"{np.median(a):.2f} | {np.percentile(a, 90):.2f} | {b.mean():.2f} | "
+                         f"{he:+.1f} / {ha:.1f} |")
     sources = sorted({r["source"] for r in rows})
     if len(sources) > 1:  # the same, per source (a split or the benchmark floors)
         lines += ["", "Per source:", "",
