@@ -98,6 +98,8 @@ class FloorCalibration:
         photo_errors: with per-photo error terms, per frame id of the room its estimated
             ``(yaw, tilt_1, tilt_2, shift_x, shift_y)`` (radians; metres along the Manhattan
             axes), which :func:`correct_photo_errors` removes; None without them.
+        departure: metres, the room's departure from the trend (its offset without a trend)
+            where its own photos measure it and it was let go from the trend (None otherwise).
     """
 
     offset: float
@@ -109,6 +111,7 @@ class FloorCalibration:
     warning: str | None = None
     sigma: float = float("nan")
     photo_errors: dict[str, tuple[float, float, float, float, float]] | None = None
+    departure: float | None = None
 
 
 def scale_segments(
@@ -282,6 +285,9 @@ def calibrate_floors(
     ceiling_sigma: float = 0.015,
     ceiling_tilt: float = 0.005,
     ceiling_photo_sigma: float = 0.0,
+    room_prior: dict[str, tuple[float, float]] | None = None,
+    row_cache: dict | None = None,
+    start: dict[str, float] | None = None,
 ) -> tuple[dict[str, float], dict[str, FloorCalibration]]:
     """Estimate per-photo floor offsets from the photos' disagreement about their rooms' walls.
 
@@ -329,73 +335,31 @@ def calibrate_floors(
             room rows carry no per-photo tilt terms, also with ``prior_tilt``).
         ceiling_photo_sigma: metres, each photo's own error of its ceiling height beyond the
             tilt's (learned boundaries that stop at furniture); averages over a room's photos.
+        room_prior: per room, a Gaussian prior ``(mean, standard deviation)`` (metres) of its
+            departure from the trend (its offset without a trend) instead of the usual; None:
+            with per-photo terms, from a walls-only solve first (see the module docstring).
+        row_cache: the segments' rows, kept between calls on the same segments and heights.
+        start: per frame id, the offsets the walls are first grouped with (metres).
 
     Returns:
         ``(offsets, calibrations)``: per frame id the floor offset to apply (metres; frames of
         rooms without evidence absent), and per room its :class:`FloorCalibration`.
     """
-    kw = dict(path=path, prior_offset=prior_offset, prior_rate=prior_rate,
-              prior_room=prior_room, prior_slide=prior_slide, max_std=max_std,
-              release_std=release_std, tilt_bins=tilt_bins, max_offset=max_offset,
-              huber=huber, min_sigma=min_sigma, rounds=rounds, support=support,
-              ceiling_sigma=ceiling_sigma, ceiling_tilt=ceiling_tilt,
-              ceiling_photo_sigma=ceiling_photo_sigma)
-    if prior_tilt <= 0 and prior_shift <= 0:
-        return _solve(rooms, heights, theta, ceilings=ceilings, **kw)[:2]
-    # the per-photo terms mimic a height error that a room's photos agree on (a jump of the
-    # tracking, or any offset without a trend) well enough to take it up: the walls-only solve
-    # gives such a room's prior, its own estimate and standard error (the other rooms keep
-    # their prior about the trend, so the joint solve still corrects what the photos' own
-    # errors made of the walls-only solution)
-    cache: dict = {}
-    first, _, dep = _solve(rooms, heights, theta, ceilings=ceilings, row_cache=cache, **kw)
-    # one round: the walls are grouped with the walls-only offsets
-    return _solve(rooms, heights, theta, ceilings=ceilings, prior_tilt=prior_tilt,
-                  prior_shift=prior_shift, room_prior=dep, row_cache=cache, start=first,
-                  **{**kw, "rounds": 1})[:2]
-
-
-def _solve(
-    rooms: dict[str, list[WallSegment]],
-    heights: dict[str, float],
-    theta: float,
-    *,
-    path: dict[str, float] | None = None,
-    prior_offset: float = 0.03,
-    prior_rate: float = 0.01,
-    prior_room: float = 0.01,
-    prior_slide: float = 0.01,
-    max_std: float = 0.04,
-    release_std: float = 0.01,
-    prior_tilt: float = 0.0,
-    prior_shift: float = 0.0,
-    tilt_bins: int = 6,
-    max_offset: float = 0.4,
-    huber: float = 0.03,
-    min_sigma: float = 0.005,
-    rounds: int = 3,
-    support: str = "points",
-    ceilings: dict[str, tuple[float, float, float]] | None = None,
-    ceiling_sigma: float = 0.015,
-    ceiling_tilt: float = 0.005,
-    ceiling_photo_sigma: float = 0.0,
-    room_prior: dict[str, tuple[float, float]] | None = None,
-    row_cache: dict | None = None,
-    start: dict[str, float] | None = None,
-) -> tuple[dict[str, float], dict[str, FloorCalibration]]:
-    """One solve of the model of :func:`calibrate_floors` (its arguments and returns).
-
-    Args (besides those of :func:`calibrate_floors`):
-        room_prior: per room, a Gaussian prior ``(mean, standard deviation)`` (metres) of
-            its departure from the trend (its offset without a trend) instead of the usual.
-        row_cache: the segments' rows, kept between solves of the same segments.
-        start: per frame id, the offsets the walls are first grouped with (metres).
-
-    Returns:
-        ``(offsets, calibrations, room_priors)``: the first two as :func:`calibrate_floors`;
-        ``room_prior`` for a later solve: for the rooms let go from the trend (all without a
-        trend) whose own photos measure them, their departure and its standard error.
-    """
+    args = dict(locals())  # the arguments, for the solves below
+    if (prior_tilt > 0 or prior_shift > 0) and room_prior is None:
+        # the per-photo terms mimic a height error that a room's photos agree on (a jump of
+        # the tracking, or any offset without a trend) well enough to take it up: a walls-only
+        # solve gives such a room's prior, its departure and own standard error (the other
+        # rooms keep their prior about the trend, so the joint solve still corrects what the
+        # photos' own errors made of the walls-only solution); one round, the walls grouped
+        # with the walls-only offsets
+        cache = {} if row_cache is None else row_cache
+        first, cals = calibrate_floors(**{**args, "prior_tilt": 0.0, "prior_shift": 0.0,
+                                          "row_cache": cache})
+        priors = {r: (c.departure, c.own_std) for r, c in cals.items()
+                  if c.departure is not None}
+        return calibrate_floors(**{**args, "room_prior": priors, "row_cache": cache,
+                                   "start": first, "rounds": 1})
     names = list(rooms)
     row_cache = {} if row_cache is None else row_cache
     trend = path is not None and len(names) > 1
@@ -403,7 +367,6 @@ def _solve(
     cals: dict[str, FloorCalibration] = {}
     failed: dict[str, str] = {}
     own_strong = np.zeros(len(names), bool)  # rooms that may leave the trend (last round)
-    dep: dict[str, tuple[float, float]] = {}
     for _ in range(rounds):
         rows: list[tuple[int, int, str, float, float, int]] = []  # wall, room, frame, o, a, ax
         n_walls = 0
@@ -585,10 +548,10 @@ def _solve(
                            f"beyond +-{100 * max_offset:.0f} cm")
                 d = {}
             new.update(d)
-            if (not trend or own_strong[r]) and np.isfinite(own_std) and d:
-                dep[room] = (float(theta_hat[2 + r]), float(own_std))
-            else:
-                dep.pop(room, None)
+            # the departure a later solve may centre the room's prior on: rooms let go from
+            # the trend (all without one) whose own photos measure them
+            departure = (float(theta_hat[2 + r]) if (not trend or own_strong[r])
+                         and np.isfinite(own_std) and d else None)
             errs = None
             if n_per and d:  # the photos' own errors, where the offsets are applied
                 errs = {}
@@ -602,7 +565,7 @@ def _solve(
                     errs[f] = tuple(float(v) for v in e)
             cals[room] = FloorCalibration(float(np.mean(list(d.values()))) if d else 0.0,
                                           std, own, float(own_std), walls, bool(d), warning,
-                                          sigma, errs)
+                                          sigma, errs, departure)
         done = all(abs(new.get(f, 0.0) - offsets.get(f, 0.0)) < 1e-4
                    for f in set(new) | set(offsets))
         offsets = new
@@ -615,4 +578,4 @@ def _solve(
             cals[room] = FloorCalibration(0.0, np.nan, np.nan, np.nan, 0, False,
                                           "floor calibration skipped: no wall is seen by two "
                                           "photos")
-    return offsets, cals, dep
+    return offsets, cals
