@@ -226,10 +226,11 @@ class PlanOptions:
             the wall, with the room's ceiling height measured from its photos' floor/ceiling
             pairs (see :mod:`griha.geometry.ceiling`). None: on for model layouts (true
             layouts have no hidden boundary).
-        corner_rays: floor-plane: use the photos' corner edges (where two walls of a layout
-            meet side by side, a vertical line whose azimuth from the camera does not depend
-            on heights): a room side without a wall segment is placed where these rays meet
-            its neighbouring walls (:func:`~griha.geometry.walls.fit_room_rectangle`); on the
+        corner_rays: floor-plane with ``resplit_walls``: use the photos' corner edges (where
+            two walls of a layout meet side by side, a vertical line whose azimuth from the
+            camera does not depend on heights): a room side without a wall segment is placed
+            where these rays meet its neighbouring walls
+            (:func:`~griha.geometry.walls.fit_room_rectangle`); on the
             benchmark offices floors with the layout network (``eval/model_plans.py``), 7.27
             -> 6.47 % area and 5.37 -> 4.02 % aspect MAPE.
         corner_adjust: with ``corner_rays``, also adjust every room's rectangle so that its
@@ -793,7 +794,9 @@ def observe_frames(
                 if seg is not None:
                     o.segments.append(seg)
             o.points = np.concatenate(parts) if parts else np.zeros((0, 2))
-            for uv in wall_wall_edges(lab).values():
+            # the corner rays serve the walls of re-split (learned) layouts only
+            for uv in (wall_wall_edges(lab).values()
+                       if options.corner_rays and options.resplit_walls else ()):
                 d = vertical_edge_direction(uv, K, q)
                 if d is not None:
                     o.corner_rays.append(d)
