@@ -164,10 +164,15 @@ class PlanOptions:
             grows with the path walked plus a per-room departure (see
             :mod:`griha.geometry.floorcal`); False: one independent offset per room.
         floor_rate_prior: ``floor_trend``: prior standard deviation of the vertical drift
-            rate, metres per metre of path walked (the synthetic world's drift is 0.002;
-            with the layout network, 0.003 changed the train split's area MAPE by at most
-            0.06 points and the benchmark offices' from 7.27 to 7.12 %, one-off runs of
-            ``eval/model_plans.py``).
+            rate, metres per metre of path walked (the synthetic world's drift is 0.002).
+            None: 0.01 for true layouts, 0.003 for the layout network's, whose rooms' own
+            evidence is biased (the trend, anchored where the path starts, would turn that
+            into a drift rising along the path): with them 0.003 against 0.01 gave 2.78 / 3.83
+            / 4.55 % against 2.82 / 3.84 / 4.62 % area on the train split (20 captures per
+            preset, ``eval/model_plans.py``) and 5.81 / 6.18 / 7.14 % against 5.95 / 6.53 /
+            7.29 % on the benchmark floors (classrooms / offices / labs, one-off runs); with
+            true layouts 0.003 was slightly worse on seeds 2000-2009 of ``eval/backend.py``'s
+            benchmark (0.94 / 1.28 / 1.24 % against 0.83 / 1.19 / 1.26 %).
         floor_start_prior: ``"calibrate"`` with the capture's ``floor_y``: metres, prior
             standard deviation of the floor offset where the path starts (ARCore's plane
             detection puts the floor within a centimetre or two there; the drift grows
@@ -341,7 +346,7 @@ class PlanOptions:
     floor_max_std: float = 0.04
     estimated_floor_std: float = 0.3
     floor_trend: bool = True
-    floor_rate_prior: float = 0.01
+    floor_rate_prior: float | None = None
     floor_start_prior: float | None = None
     floor_tilt: bool | None = None
     floor_tilt_correct: bool = True
@@ -384,6 +389,8 @@ class PlanOptions:
             floor_tilt=(layout != "model") if self.floor_tilt is None else self.floor_tilt,
             floor_start_prior=(0.03 if layout == "model" else 0.015)
             if self.floor_start_prior is None else self.floor_start_prior,
+            floor_rate_prior=(0.003 if layout == "model" else 0.01)
+            if self.floor_rate_prior is None else self.floor_rate_prior,
             corner_adjust=(layout == "model") if self.corner_adjust is None
             else self.corner_adjust,
         )
