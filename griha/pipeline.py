@@ -189,12 +189,15 @@ class PlanOptions:
             and position (1.5 cm prior) errors (gravity a fraction of a degree off moves far
             walls by centimetres) and remove them from its points (``floor_tilt_correct``);
             see :mod:`griha.geometry.floorcal`. None: on for true layouts, off for the
-            layout network's (train split, 20 captures per preset, ``eval/model_plans.py``:
-            3.02 / 4.33 / 4.84 % area without, 3.20 / 4.54 / 4.86 % with; a learned boundary's
-            own errors are not a pose's). With true layouts, heavy clutter and default pose
-            noise (``eval/backend.py``, seeds 1000-1009, ``results/backend.md``): 1.65 /
-            2.05 / 1.80 % area (classrooms / labs / offices) without, 1.60 / 1.19 / 1.53 %
-            with; without noise it fits some pixel noise as tilts (0.09 -> 0.36 % worst).
+            layout network's, where it was mixed (train split, 20 captures per preset,
+            ``results/model_plans_tilt_train.md``: 2.78 / 3.83 / 4.55 % area without, 2.54 /
+            4.06 / 4.49 % with, classrooms / offices / labs; benchmark floors, one-off, with
+            ``floor_rate_prior`` 0.01: 5.95 / 6.53 / 7.29 % without, 5.60 / 6.86 / 7.47 %
+            with; a learned boundary's own errors are not a pose's). With true layouts,
+            heavy clutter and default pose noise (``eval/backend.py``, seeds 1000-1009,
+            ``results/backend.md``): 1.65 / 2.05 / 1.80 % area (classrooms / labs /
+            offices) without, 1.60 / 1.19 / 1.53 % with; without noise it fits some pixel
+            noise as tilts (0.09 -> 0.36 % worst).
         floor_tilt_correct: with ``floor_tilt``, remove the photos' estimated errors from
             their points before the rooms are fitted (False: nuisance terms of the floor
             calibration only; seeds 1000-1009 as above, one-off run: 1.75 / 1.68 / 1.56 %).
