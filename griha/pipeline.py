@@ -252,6 +252,11 @@ class PlanOptions:
             floors: offices 1.58 -> 1.70 % area).
         corner_ray_sd: radians, ``corner_adjust``: standard deviation of a corner edge's
             azimuth (train split: 0.005 and 0.02 no better than 0.01).
+        corner_wall_sd: metres, ``corner_adjust``: standard deviation of a wall's offset from
+            one photo's learned boundary (or its photos' spread, if larger). 0.1 was a little
+            better on the train split (2.71 / 3.79 / 4.39 % against 2.78 / 3.83 / 4.55 % area)
+            but mixed on the benchmark floors (aspect 1.94 / 2.60 / 2.85 % against 2.52 /
+            2.31 / 2.60 %), 0.03 worse (``results/model_plans_corner_wall_sd.md``).
         upright: turn photos stored sideways or upside down (by their pose's gravity; a phone
             held in portrait whose app stores the sensor's landscape image and pose) upright
             before the networks and the boundary extraction see them (see
@@ -371,6 +376,7 @@ class PlanOptions:
     corner_rays: bool = True
     corner_adjust: bool | None = None
     corner_ray_sd: float = 0.01
+    corner_wall_sd: float = 0.05
 
     def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
         """The options with method (and layout source) defaults filled in."""
@@ -1247,7 +1253,8 @@ def solve_rooms(
                                          fill_missing=bool(options.resplit_walls),
                                          support=options.wall_support, corner_rays=rays,
                                          corner_adjust=bool(options.corner_adjust),
-                                         ray_sd=options.corner_ray_sd)
+                                         ray_sd=options.corner_ray_sd,
+                                         wall_sd=options.corner_wall_sd)
                 rep.polygon, rep.frames = ensure_ccw(fit.polygon), fit.frames
                 rep.segments = segs
                 rep.warnings.extend(fit.warnings)
