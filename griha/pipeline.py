@@ -261,6 +261,13 @@ class PlanOptions:
             held in portrait whose app stores the sensor's landscape image and pose) upright
             before the networks and the boundary extraction see them (see
             :mod:`griha.io.upright`); dumps are turned back.
+        ceiling_pull_in: with ``ceiling_rescue``, also move floor points that lie beyond the
+            wall the ceiling shows by more than this relative distance back onto it (a wall's
+            foot cannot be behind the wall); None (default): never. Measured worse with the
+            layout network (``results/model_plans_ceiling_pull_in.md``: 0.1 took the train
+            split's labs from 4.55 to 5.11 % and the benchmark's from 7.14 to 7.71 % area;
+            the room's ceiling height, measured from the same learned boundaries, is too
+            uncertain to overrule the floor).
         ceiling_tolerance: relative distance by which the ceiling must put a wall farther
             than the floor before a floor point is moved.
         ceiling_fill: floor-plane (with ``resplit_walls`` only together with
@@ -365,6 +372,7 @@ class PlanOptions:
     wall_support: Literal["points", "consensus"] | None = None
     ceiling_rescue: bool | None = None
     ceiling_tolerance: float = 0.05
+    ceiling_pull_in: float | None = None
     ceiling_fill: Literal["off", "photos", "columns"] = "photos"
     ceiling_refine: bool = False
     ceiling_passes: int = 2
@@ -858,7 +866,8 @@ def observe_frames(
             # tolerance -1: every paired point is moved to the ceiling's wall
             ceilings = _rescue_hidden_floor(obs, polys, inputs,
                                             -1.0 if ceiling_walls else options.ceiling_tolerance,
-                                            fill=options.ceiling_fill)
+                                            fill=options.ceiling_fill,
+                                            pull_in=options.ceiling_pull_in)
             for room, height in ceilings.items():
                 if height is None:
                     first = next(o for o in obs.values() if o.frame.room == room)
@@ -954,7 +963,7 @@ def _walls_from_ceiling_only(o: FrameObservation) -> None:
 
 def _rescue_hidden_floor(
     obs: dict[str, FrameObservation], polys: dict, inputs: Inputs, tolerance: float,
-    *, fill: Literal["off", "photos", "columns"] = "photos",
+    *, fill: Literal["off", "photos", "columns"] = "photos", pull_in: float | None = None,
 ) -> dict[str, float | None]:
     """Move floor points hidden by furniture out to the wall the ceiling shows (in place).
 
@@ -976,7 +985,7 @@ def _rescue_hidden_floor(
         xy, _, cam = polys[fid]
         if fid in unit:
             xy, moved = rescue_hidden_floor(cam, xy, unit[fid], o.height, height,
-                                            tolerance=tolerance)
+                                            tolerance=tolerance, pull_in=pull_in)
             o.hidden_floor = float(moved.mean()) if len(moved) else 0.0
         if fill == "columns" or (fill == "photos" and not o.segments):
             # thinned like the floor points (the run splitting grows with their square)

@@ -189,7 +189,7 @@ def room_ceiling_height(
 
 def rescue_hidden_floor(
     camera: ArrayLike, floor_xy: ArrayLike, unit_ceiling_dist: ArrayLike, camera_height: float,
-    ceiling_height: float, *, tolerance: float = 0.05,
+    ceiling_height: float, *, tolerance: float = 0.05, pull_in: float | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
     """Move floor points the ceiling shows to be hidden out to the wall.
 
@@ -204,6 +204,9 @@ def rescue_hidden_floor(
         camera_height: the camera's height above the floor, metres.
         ceiling_height: the room's ceiling height above the floor, metres.
         tolerance: relative distance by which the ceiling must put the wall farther.
+        pull_in: also move points that lie beyond the wall the ceiling shows by more than this
+            relative distance back onto it (a wall's foot cannot be behind the wall); None:
+            never.
 
     Returns:
         ``(xy, rescued)``: (N, 2) plan points and the (N,) mask of moved points.
@@ -222,6 +225,8 @@ def rescue_hidden_floor(
     with np.errstate(invalid="ignore"):
         wall = above * dc
         rescued = np.isfinite(wall) & (above > 0) & (df > 0) & (wall > (1 + tolerance) * df)
+        if pull_in is not None:
+            rescued |= np.isfinite(wall) & (above > 0) & (wall > 0) & (df > (1 + pull_in) * wall)
     xy[rescued] = cam + (xy[rescued] - cam) * (wall[rescued] / df[rescued])[:, None]
     return xy, rescued
 

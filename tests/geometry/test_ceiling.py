@@ -143,3 +143,16 @@ def test_columns_without_floor_get_walls_from_the_ceiling_on_the_walls():
     assert none.sum() < 5
     _, none = fill_from_ceiling(CAM, xy[ok], cxy[cok], 0.0)
     assert not none.any()
+
+
+def test_a_floor_point_beyond_the_ceilings_wall_is_pulled_in_when_asked():
+    """1.6 m of ceiling above the camera and unit-ceiling distance 2.5: the wall is 4 m away.
+    A floor point at 5 m (25 % beyond it) cannot be a wall's foot; one at 4.2 m (5 %) is
+    within the tolerance; one at 3 m is hidden and moved out as before."""
+    xy = [[0.0, 5.0], [0.0, 4.2], [0.0, 3.0]]
+    kept, moved = rescue_hidden_floor([0, 0], xy, [2.5, 2.5, 2.5], 1.5, 3.1)
+    assert kept.tolist() == [[0.0, 5.0], [0.0, 4.2], [0.0, 4.0]]
+    assert moved.tolist() == [False, False, True]
+    out, moved = rescue_hidden_floor([0, 0], xy, [2.5, 2.5, 2.5], 1.5, 3.1, pull_in=0.1)
+    assert np.round(out, 9).tolist() == [[0.0, 4.0], [0.0, 4.2], [0.0, 4.0]]
+    assert moved.tolist() == [True, False, True]
