@@ -537,6 +537,12 @@ class RoomReport:
                 "own": num(self.floor.own), "own_std": num(self.floor.own_std),
                 "walls": self.floor.walls, "sigma": num(self.floor.sigma),
             }
+            if self.floor.photo_errors:  # each photo's own pose errors that were removed
+                out["floor_calibration"]["photo_errors"] = {
+                    fid: {"yaw_deg": float(np.degrees(e[0])),
+                          "tilt_deg": [float(np.degrees(e[1])), float(np.degrees(e[2]))],
+                          "shift_m": [float(e[3]), float(e[4])]}
+                    for fid, e in self.floor.photo_errors.items()}
         return out
 
 

@@ -228,4 +228,7 @@ def test_per_photo_tilt_errors_are_taken_out(tmp_path):
     result = make_plan(capture)
     on = score_plan(result.plan, gt)
     assert all(r.floor.photo_errors for r in result.rooms)
+    errs = result.rooms[0].to_dict()["floor_calibration"]["photo_errors"]
+    assert set(errs) == {f.id for f in capture.frames_of(result.rooms[0].id)} & set(errs)
+    assert errs and all(max(map(abs, e["tilt_deg"])) < 2.0 for e in errs.values())
     assert on.area_mape < 0.6 * off.area_mape, (off.area_mape, on.area_mape)  # 4.06 -> 1.70
