@@ -81,20 +81,14 @@ def collect(roots: Path, splits: list[str], limit: int | None, bench: Path | Non
     return caps
 
 
-def _height_drift(capture, cap_dir: Path) -> dict[str, float]:
-    """Per room, the mean vertical drift (metres) of its photos' poses against the true ones."""
-    import json
-
-    path = Path(cap_dir) / "synth.json"
-    if not path.is_file():
+def _height_drift(capture, truth) -> dict[str, float]:
+    """Per room, the mean vertical drift (metres) of its photos' poses against ``truth``'s
+    (the same capture with its true poses; None: no drift known)."""
+    if truth is None:
         return {}
-    true_y = {p["id"]: p["translation"][1] for p in json.loads(path.read_text())["true_poses"]}
-    out = {}
-    for room in capture.rooms:
-        d = [f.pose.t[1] - true_y[f.id] for f in capture.frames_of(room) if f.id in true_y]
-        if d:
-            out[room] = float(np.mean(d))
-    return out
+    true_y = {f.id: f.pose.t[1] for f in truth.frames}
+    return {room: float(np.mean([f.pose.t[1] - true_y[f.id] for f in capture.frames_of(room)]))
+            for room in capture.rooms}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -132,9 +126,11 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         for source, cap_dir in tqdm(caps, desc=preset):
             capture = read_capture(cap_dir, check_files=False)
-            drift = _height_drift(capture, cap_dir)
+            truth = (with_true_poses(capture) if args.poses == "true"
+                     or (Path(cap_dir) / "synth.json").is_file() else None)
+            drift = _height_drift(capture, truth)
             if args.poses == "true":
-                capture = with_true_poses(capture)
+                capture = truth
                 drift = {room: 0.0 for room in drift}
             for name, opts in variants:
                 with warnings.catch_warnings():

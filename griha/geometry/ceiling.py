@@ -224,9 +224,10 @@ def rescue_hidden_floor(
     df = np.linalg.norm(xy - cam, axis=1)
     with np.errstate(invalid="ignore"):
         wall = above * dc
-        rescued = np.isfinite(wall) & (above > 0) & (df > 0) & (wall > (1 + tolerance) * df)
+        paired = np.isfinite(wall) & (above > 0)
+        rescued = paired & (df > 0) & (wall > (1 + tolerance) * df)
         if pull_in is not None:
-            rescued |= np.isfinite(wall) & (above > 0) & (wall > 0) & (df > (1 + pull_in) * wall)
+            rescued |= paired & (wall > 0) & (df > (1 + pull_in) * wall)
     xy[rescued] = cam + (xy[rescued] - cam) * (wall[rescued] / df[rescued])[:, None]
     return xy, rescued
 

@@ -448,13 +448,16 @@ def calibrate_floors(
         base = np.array([x[6] for x in rows])
         photos = sorted({x[2] for x in rows[:n_wall_rows]})  # the ceiling rows are rooms'
         col = {f: k for k, f in enumerate(photos)}
+        tilt_at = shift_at = None  # where each kind of per-photo column starts
         if prior_tilt > 0:  # per photo: yaw and tilt errors (radians)
+            tilt_at = X.shape[1]
             J = np.zeros((len(rows), 3 * len(photos)))
             for i, x in enumerate(rows[:n_wall_rows]):
                 J[i, 3 * col[x[2]]:3 * col[x[2]] + 3] = x[7:10]
             X = np.concatenate([X, J], 1)
             prior = np.concatenate([prior, np.full(3 * len(photos), prior_tilt)])
         if prior_shift > 0:  # per photo: its own position error across each axis (metres)
+            shift_at = X.shape[1]
             T = np.zeros((len(rows), 2 * len(photos)))
             for i, x in enumerate(rows[:n_wall_rows]):
                 T[i, 2 * col[x[2]] + x[5]] = 1.0
@@ -499,7 +502,7 @@ def calibrate_floors(
         # estimate, but mimic a room-wide height error closely enough that, marginalised, a
         # room's own photos would no longer measure one (a height error moves a wall D metres
         # away by D / h, a tilt by (D**2 + h**2) / h)
-        cov_core = np.linalg.inv(H[:n_core, :n_core])
+        cov_core = np.linalg.inv(H[:n_core, :n_core]) if n_per else cov
         new: dict[str, float] = {}
         for r, room in enumerate(names):
             if room in failed:
@@ -557,11 +560,10 @@ def calibrate_floors(
                 errs = {}
                 for f in fids:
                     e = np.zeros(5)
-                    if f in col and prior_tilt > 0:
-                        e[:3] = theta_hat[n_core + 3 * col[f]:n_core + 3 * col[f] + 3]
-                    if f in col and prior_shift > 0:
-                        k0 = n_core + (3 * len(photos) if prior_tilt > 0 else 0) + 2 * col[f]
-                        e[3:] = theta_hat[k0:k0 + 2]
+                    if f in col and tilt_at is not None:
+                        e[:3] = theta_hat[tilt_at + 3 * col[f]:tilt_at + 3 * col[f] + 3]
+                    if f in col and shift_at is not None:
+                        e[3:] = theta_hat[shift_at + 2 * col[f]:shift_at + 2 * col[f] + 2]
                     errs[f] = tuple(float(v) for v in e)
             cals[room] = FloorCalibration(float(np.mean(list(d.values()))) if d else 0.0,
                                           std, own, float(own_std), walls, bool(d), warning,

@@ -223,6 +223,12 @@ def estimate_floor_y(samples: list[float | None]) -> float:
     return float(np.median(vals))
 
 
+def _plan_components(uv: NDArray[np.float64], K: ArrayLike, rotation: ArrayLike) -> NDArray:
+    """(N, 2) plan components ``(X, -Z)`` of the world rays through pixels ``uv`` (N, 2)."""
+    d = pixel_rays_world(uv, K, rotation)
+    return np.stack([d[:, 0], -d[:, 2]], 1)
+
+
 def horizontal_ray(
     u: float, v: float, K: ArrayLike, translation: ArrayLike, rotation: ArrayLike
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -231,8 +237,7 @@ def horizontal_ray(
     Raises:
         ValueError: when the pixel looks straight up or down (no horizontal direction).
     """
-    d = pixel_rays_world(np.array([[u, v]], dtype=np.float64), K, rotation)[0]
-    h = np.array([d[0], -d[2]])
+    h = _plan_components(np.array([[u, v]], dtype=np.float64), K, rotation)[0]
     n = np.linalg.norm(h)
     if n < 1e-9:
         raise ValueError("pixel ray is vertical: it has no direction in the plan")
@@ -265,8 +270,7 @@ def vertical_edge_direction(
     uv = np.asarray(uv, dtype=np.float64).reshape(-1, 2)
     if len(uv) == 0:
         return None
-    d = pixel_rays_world(uv, K, rotation)
-    h = np.stack([d[:, 0], -d[:, 2]], 1)
+    h = _plan_components(uv, K, rotation)
     mean = h.mean(0)
     base = float(np.arctan2(mean[1], mean[0]))
     ang = np.angle(np.exp(1j * (np.arctan2(h[:, 1], h[:, 0]) - base)))
