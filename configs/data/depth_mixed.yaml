@@ -3,6 +3,7 @@
 # (YAML alias), so they make about 15 % of the samples next to the synthetic train split's.
 _target_: griha.data.depth.DepthDataModule
 root: ${paths.data_dir}/generated/synth
+train_root: ${data.root}  # synthetic captures to train on (val/test stay under root)
 rgbd_root: ${paths.root_dir}/../shared/datasets/7scenes-redkitchen
 presets: [classrooms, labs, offices]
 image_size: [160, 120]  # (W, H) network input; the output is half of it
@@ -13,7 +14,7 @@ batch_size: 8
 num_workers: 0
 train:
   - _target_: griha.data.depth.CaptureDepthDataset
-    root: ${data.root}
+    root: ${data.train_root}
     presets: ${data.presets}
     split: train
     image_size: ${data.image_size}

@@ -54,6 +54,7 @@ def _cfg(tmp_path, data_roots, overrides):
     with open_dict(cfg):
         if "rgbd_root" in cfg.data:  # synthetic and real frames together
             cfg.data.root = str(data_roots["synth"])
+            cfg.data.train_root = str(data_roots["synth"])
             cfg.data.rgbd_root = str(data_roots["kitchen"])
         else:
             kind = "kitchen" if "RGBDFolder" in cfg.data.train._target_ else "synth"
@@ -99,7 +100,8 @@ def test_one_step_run_writes_record_logs_checkpoint_and_weights(tmp_path, data_r
 @pytest.mark.parametrize("exp", [None, *EXPERIMENTS])
 def test_every_experiment_fast_dev_run(tmp_path, data_roots, exp):
     extra = []
-    if exp in ("depth_finetune_7scenes", "depth_mixed_cpu", "depth_mixed_cpu_ema"):
+    if exp in ("depth_finetune_7scenes", "depth_mixed_cpu", "depth_mixed_cpu_ema",
+               "depth_large_cpu_ema"):
         # they start from weights
         extra += [f"model.init_weights={_tiny_weights(tmp_path / 'init.pt')}"]
     cfg = _cfg(tmp_path, data_roots, [
