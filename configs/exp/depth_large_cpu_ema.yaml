@@ -17,7 +17,7 @@ model:
   optimizer:
     lr: 1.5e-4
   scheduler:
-    T_max: 2
+    T_max: 4
 trainer:
-  max_epochs: 2
+  max_epochs: 4
   max_time: "00:01:10:00"
