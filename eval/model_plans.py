@@ -96,7 +96,7 @@ def main(argv: list[str] | None = None) -> int:
 
     from griha.io import read_capture
     from griha.metrics.plan import score_plan
-    from griha.pipeline import PlanOptions, make_plan
+    from griha.pipeline import PlanOptions, make_plan, stage1_key
     from griha.runrecord import git_commit
     from griha.synth.capture import with_true_poses
 
@@ -132,13 +132,17 @@ def main(argv: list[str] | None = None) -> int:
             if args.poses == "true":
                 capture = truth
                 drift = {room: 0.0 for room in drift}
+            done: dict = {}  # stage 1's inputs (the network's layouts) by what it reads
             for name, opts in variants:
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
+                    options = PlanOptions(**opts)
+                    weights = {"layout": args.layout_weights} if args.layout_weights else None
+                    key = stage1_key("floorplane", "oracle", "model", "none",
+                                     options.resolved("floorplane", "model"), weights)
                     res = make_plan(capture, layout="model", depth="oracle", doors="none",
-                                    options=PlanOptions(**opts),
-                                    weights={"layout": args.layout_weights}
-                                    if args.layout_weights else None)
+                                    options=options, weights=weights, inputs=done.get(key))
+                    done[key] = res.inputs
                 s = score_plan(res.plan, capture.ground_truth)
                 # the floor calibration's height error per room: its offset minus the drift
                 herr = [(r.floor.offset if r.floor else 0.0) - drift[r.id] for r in res.rooms

@@ -103,6 +103,7 @@ __all__ = [
     "solve_rooms",
     "place_doors",
     "make_plan",
+    "stage1_key",
 ]
 
 METHODS = ("paper", "floorplane")
@@ -439,6 +440,20 @@ class Inputs:
     seconds: dict[str, float] = field(default_factory=dict)
     room_floor_y: dict[str, float] = field(default_factory=dict)
     images: dict[str, NDArray[np.uint8]] = field(default_factory=dict)
+    #: what produced them (:func:`make_plan`'s check before reusing them)
+    stage1_key: tuple | None = None
+
+
+def stage1_key(method: str, depth: str, layout: str, doors: str, opts: PlanOptions,
+               weights: Mapping[str, str | Path] | None = None) -> tuple:
+    """What stage 1 (:func:`load_inputs`, the upright turns) reads: sources, weights, options.
+
+    Calls of :func:`make_plan` on one capture whose keys agree (``opts`` resolved, as
+    :meth:`PlanOptions.resolved` gives them) may share stage 1's ``inputs``.
+    """
+    return (method, depth, layout, doors, opts.upright, opts.use_door_photos,
+            opts.floor == "depth", opts.door_score, opts.door_photo_score,
+            tuple(sorted((k, str(v)) for k, v in (weights or {}).items())))
 
 
 @dataclass
@@ -1386,6 +1401,7 @@ def make_plan(
     doors: Source | Literal["none"] = "oracle",
     options: PlanOptions | None = None,
     weights: Mapping[str, str | Path] | None = None,
+    inputs: Inputs | None = None,
 ) -> PlanResult:
     """Make a floor plan from a capture.
 
@@ -1399,6 +1415,12 @@ def make_plan(
         options: :class:`PlanOptions` (defaults per method).
         weights: ``depth`` / ``layout`` / ``doors`` -> a weights file for that ``model``
             input instead of the bundled one.
+        inputs: stage 1's result to reuse instead of reading files and running the networks
+            again (``PlanResult.inputs`` of an earlier call on the same capture, for
+            ablations of the later stages). Checked: the same sources and weights, options
+            that agree on what stage 1 reads (``upright``, ``use_door_photos``,
+            ``floor="depth"``, ``door_score``, ``door_photo_score``), the capture's corner
+            frames covered.
 
     Returns:
         The :class:`PlanResult`.
@@ -1415,8 +1437,18 @@ def make_plan(
 
         capture = upright_capture(capture)
         turns = dict(getattr(capture, "turns", {}))
-    inputs = load_inputs(capture, method=method, depth=depth, layout=layout, doors=doors,
-                         options=opts, weights=weights)
+    if inputs is None:
+        inputs = load_inputs(capture, method=method, depth=depth, layout=layout, doors=doors,
+                             options=opts, weights=weights)
+        inputs.stage1_key = stage1_key(method, depth, layout, doors, opts, weights)
+    else:
+        if inputs.stage1_key != stage1_key(method, depth, layout, doors, opts, weights):
+            raise PipelineError(
+                f"inputs: made with {inputs.stage1_key}, not reusable with "
+                f"{stage1_key(method, depth, layout, doors, opts, weights)}")
+        missing = sorted({f.id for f in capture.frames if f.kind == "corner"} - set(inputs.layouts))
+        if missing:
+            raise PipelineError(f"inputs: no layout for frame(s) {', '.join(missing[:5])}")
     t_geo, cpu_geo = time.perf_counter(), time.process_time()
     from threadpoolctl import threadpool_limits
 

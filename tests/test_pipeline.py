@@ -137,6 +137,25 @@ def test_ablation_switches_change_the_steps(lshape):
     assert ours.options.boundary is False and ours.options.shared_walls is True
 
 
+def test_reused_inputs_give_the_same_plan_and_are_checked(lshape, monkeypatch):
+    """Ablations of the later stages reuse stage 1 (no file read again); inputs made with
+    options that stage 1 reads differently are refused."""
+    capture = read_capture(lshape)
+    first = make_plan(capture)
+    import griha.pipeline as pipeline
+
+    def no_reading(*args, **kwargs):
+        raise AssertionError("stage 1 ran again")
+
+    monkeypatch.setattr(pipeline, "load_inputs", no_reading)
+    again = make_plan(capture, inputs=first.inputs)
+    assert _score(again, lshape).area_mape == _score(first, lshape).area_mape
+    other = make_plan(capture, options=PlanOptions(floor="capture"), inputs=first.inputs)
+    assert other.options.floor == "capture"
+    with pytest.raises(PipelineError, match="not reusable"):
+        make_plan(capture, options=PlanOptions(use_door_photos=False), inputs=first.inputs)
+
+
 def test_no_model_available_is_a_clear_error(square, monkeypatch):
     """A network without weights (faked, so bundled weights do not matter) is a clear error."""
     import sys
