@@ -101,7 +101,7 @@ def test_one_step_run_writes_record_logs_checkpoint_and_weights(tmp_path, data_r
 def test_every_experiment_fast_dev_run(tmp_path, data_roots, exp):
     extra = []
     if exp in ("depth_finetune_7scenes", "depth_mixed_cpu", "depth_mixed_cpu_ema",
-               "depth_large_cpu_ema"):
+               "depth_large_cpu_ema", "depth_large_cpu_ema_real"):
         # they start from weights
         extra += [f"model.init_weights={_tiny_weights(tmp_path / 'init.pt')}"]
     cfg = _cfg(tmp_path, data_roots, [

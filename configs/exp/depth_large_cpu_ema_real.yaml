@@ -1,0 +1,55 @@
+# @package _global_
+# Stage 5 candidate of the bundled depth model: continue depth_large_cpu_ema (stage 4
+# candidate) for one epoch at 3e-5 with the 7-Scenes training frames listed 14 times instead
+# of 4 (about 29 % of the samples instead of 10 %). Stage 4's eleven times larger synthetic
+# set improved the synthetic val and test splits in every preset (raw delta1 +0.02 to +0.04)
+# but cost the real kitchen frames 0.10 raw delta1 on val and 0.05 on test.
+defaults:
+  - depth_large_cpu_ema
+
+task: depth_large_cpu_ema_real
+data:
+  train:
+    - _target_: griha.data.depth.CaptureDepthDataset
+      root: ${data.train_root}
+      presets: ${data.presets}
+      split: train
+      image_size: ${data.image_size}
+      cache: ${data.cache}
+      max_frames: ${data.max_frames}
+      augment: &augment
+        _target_: griha.data.depth.DepthAugment
+        flip: 0.5
+        channel_swap: 0.25
+        color_jitter: 0.15
+    - &rgbd_train
+      _target_: griha.data.depth.RGBDFolderDataset
+      root: ${data.rgbd_root}
+      split: train
+      image_size: ${data.image_size}
+      cache: ${data.cache}
+      max_frames: ${data.max_frames}
+      augment: *augment
+    - *rgbd_train
+    - *rgbd_train
+    - *rgbd_train
+    - *rgbd_train
+    - *rgbd_train
+    - *rgbd_train
+    - *rgbd_train
+    - *rgbd_train
+    - *rgbd_train
+    - *rgbd_train
+    - *rgbd_train
+    - *rgbd_train
+    - *rgbd_train
+model:
+  init_weights: ${paths.root_dir}/outputs/depth/large_cpu_ema/weights/depth.pt
+  optimizer:
+    lr: 3.0e-5
+  scheduler:
+    T_max: 1
+    eta_min: 3.0e-5
+trainer:
+  max_epochs: 1
+  max_time: "00:00:30:00"
