@@ -1,6 +1,6 @@
 # @package _global_
-# Stage 4 candidate of the bundled depth model: continue data/weights/depth.pt (stage 3,
-# depth_mixed_cpu_ema) on eleven times the synthetic photos: the 120 training captures per
+# A candidate after stage 3 of the bundled depth model: continue data/weights/depth.pt (stage
+# 3, depth_mixed_cpu_ema) on eleven times the synthetic photos: the 120 training captures per
 # preset that train the layout network, rendered with depth maps at the depth network's
 # 160x120 (python data/make_layout_data.py --captures 120 --depth
 # --out data/generated/layout_train_depth; seeds 7_000_000+, disjoint from the synthetic

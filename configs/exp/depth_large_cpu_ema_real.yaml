@@ -1,7 +1,7 @@
 # @package _global_
-# Stage 5 candidate of the bundled depth model: continue depth_large_cpu_ema (stage 4
-# candidate) for one epoch at 3e-5 with the 7-Scenes training frames listed 14 times instead
-# of 4 (about 29 % of the samples instead of 10 %). Stage 4's eleven times larger synthetic
+# Continue depth_large_cpu_ema (outputs/depth/large_cpu_ema/weights/depth.pt) for one epoch
+# at 3e-5 with the 7-Scenes training frames listed 14 times instead of 4 (about 29 % of the
+# samples instead of 10 %). depth_large_cpu_ema's larger synthetic
 # set improved the synthetic val and test splits in every preset (raw delta1 +0.02 to +0.04)
 # but cost the real kitchen frames 0.10 raw delta1 on val and 0.05 on test.
 defaults:
