@@ -28,9 +28,12 @@ def _section(path: Path | None, title: str) -> list[str]:
     return [f"## {title}", f"(from `{path}`)", *body, ""]
 
 
-def _datasets(node) -> str:
-    """One line per training / validation dataset of a (resolved) data config node."""
+def _datasets(node, repeat=None) -> str:
+    """One line per training / validation dataset of a (resolved) data config node
+    (``repeat``: ``data.train_repeat``, times each is listed)."""
     items = node if isinstance(node, list) else [node]
+    if repeat is not None:
+        items = [d for d, n in zip(items, repeat, strict=True) for _ in range(int(n))]
     parts: list[str] = []
     for d in items:
         kind = str(d.get("_target_", "?")).rsplit(".", 1)[-1]
@@ -76,7 +79,8 @@ def main(argv: list[str] | None = None) -> int:
         f"`{record.get('commit')}`, torch {record.get('torch')}, finished "
         f"{record.get('time')}, {int(blob['meta'].get('metrics', {}).get('global_step', 0))} "
         "optimisation steps.",
-        f"- Training data: {_datasets(data.get('train', {}))}. Validation / checkpoint "
+        f"- Training data: {_datasets(data.get('train', {}), data.get('train_repeat'))}. "
+        "Validation / checkpoint "
         f"selection (val/abs_rel): {_datasets(data.get('val', {}))}.",
         "- Loss: (1 - SSIM)/2 + image-gradient L1 + 0.1 L1 on max_depth/depth (the paper's); "
         "augmentation: horizontal flip, channel permutation, mild colour jitter.",

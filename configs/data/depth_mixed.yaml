@@ -1,6 +1,7 @@
 # Synthetic-world captures and real RGB-D frames together (7-Scenes redkitchen, its fixed split:
-# train 0-399, val 400-479, test 480-598). The real training frames are listed `4` times
-# (YAML alias), so they make about 15 % of the samples next to the synthetic train split's.
+# train 0-399, val 400-479, test 480-598). The real training frames are listed 4 times
+# (data.train_repeat), so they make about 15 % of the samples next to the synthetic train
+# split's.
 _target_: griha.data.depth.DepthDataModule
 root: ${paths.data_dir}/generated/synth
 train_root: ${data.root}  # synthetic captures to train on (val/test stay under root)
@@ -25,17 +26,14 @@ train:
       flip: 0.5
       channel_swap: 0.25
       color_jitter: 0.15
-  - &rgbd_train
-    _target_: griha.data.depth.RGBDFolderDataset
+  - _target_: griha.data.depth.RGBDFolderDataset
     root: ${data.rgbd_root}
     split: train
     image_size: ${data.image_size}
     cache: ${data.cache}
     max_frames: ${data.max_frames}
     augment: *augment
-  - *rgbd_train
-  - *rgbd_train
-  - *rgbd_train
+train_repeat: [1, 4]    # times each training dataset is listed (one object, one cache)
 val:
   - _target_: griha.data.depth.CaptureDepthDataset
     root: ${data.root}

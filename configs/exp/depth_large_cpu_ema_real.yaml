@@ -9,40 +9,7 @@ defaults:
 
 task: depth_large_cpu_ema_real
 data:
-  train:
-    - _target_: griha.data.depth.CaptureDepthDataset
-      root: ${data.train_root}
-      presets: ${data.presets}
-      split: train
-      image_size: ${data.image_size}
-      cache: ${data.cache}
-      max_frames: ${data.max_frames}
-      augment: &augment
-        _target_: griha.data.depth.DepthAugment
-        flip: 0.5
-        channel_swap: 0.25
-        color_jitter: 0.15
-    - &rgbd_train
-      _target_: griha.data.depth.RGBDFolderDataset
-      root: ${data.rgbd_root}
-      split: train
-      image_size: ${data.image_size}
-      cache: ${data.cache}
-      max_frames: ${data.max_frames}
-      augment: *augment
-    - *rgbd_train
-    - *rgbd_train
-    - *rgbd_train
-    - *rgbd_train
-    - *rgbd_train
-    - *rgbd_train
-    - *rgbd_train
-    - *rgbd_train
-    - *rgbd_train
-    - *rgbd_train
-    - *rgbd_train
-    - *rgbd_train
-    - *rgbd_train
+  train_repeat: [1, 14]
 model:
   init_weights: ${paths.root_dir}/outputs/depth/large_cpu_ema/weights/depth.pt
   optimizer:

@@ -355,6 +355,8 @@ class DepthDataModule(LightningDataModule):
         batch_size: training batch size (evaluation uses the same).
         num_workers: loader worker processes (0 on a shared CPU).
         image_size: (W, H) network input size the datasets resize to (recorded for export).
+        train_repeat: times each training dataset is listed, in ``train``'s order (a mixture's
+            proportions); None: once each.
         **shared: other values the dataset configs share by interpolation (``root``,
             ``presets``, ``cache``, ``max_frames``); recorded, not used here.
     """
@@ -367,11 +369,18 @@ class DepthDataModule(LightningDataModule):
         batch_size: int = 8,
         num_workers: int = 0,
         image_size: Sequence[int] | None = None,
+        train_repeat: Sequence[int] | None = None,
         **shared: Any,
     ) -> None:
         super().__init__()
         self.image_size = None if image_size is None else [int(v) for v in image_size]
         self.shared = shared
+        if train_repeat is not None:
+            sets = [train] if isinstance(train, Dataset) else list(train)
+            if len(train_repeat) != len(sets) or any(int(n) < 1 for n in train_repeat):
+                raise ValueError(f"data.train_repeat: expected {len(sets)} counts >= 1 (one per "
+                                 f"training dataset), got {list(train_repeat)}")
+            train = [d for d, n in zip(sets, train_repeat, strict=True) for _ in range(int(n))]
         self.train_set = _concat(train)
         self.val_set = _concat(val)
         self.test_set = _concat(test) if test is not None else self.val_set

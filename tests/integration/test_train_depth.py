@@ -168,6 +168,14 @@ def test_mixed_data_repeats_the_real_frames_next_to_the_synthetic_ones(tmp_path,
     assert len(dm.train_set) == len(synth) + 4 * 3
     assert [type(d).__name__ for d in dm.val_set.datasets] == ["CaptureDepthDataset",
                                                               "RGBDFolderDataset"]
+    assert all(d is real[0] for d in real)  # one dataset listed four times: one cache
+    more = instantiate(_cfg(tmp_path, data_roots, ["+exp=depth_large_cpu_ema_real", *TINY]).data)
+    assert len(more.train_set) == len(synth) + 14 * 3
+    from hydra.errors import InstantiationException
+
+    with pytest.raises(InstantiationException, match="data.train_repeat: expected 2 counts"):
+        instantiate(_cfg(tmp_path, data_roots, ["+exp=depth_mixed_cpu", "data.train_repeat=[4]",
+                                                *TINY]).data)
 
 
 def test_weight_average_run_exports_the_averaged_weights(tmp_path, data_roots):
