@@ -43,11 +43,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=VARIANTS)
     ap.add_argument("--layout-weights", type=Path, default=None,
                     help="layout weights for the model rows (default: the bundled ones)")
+    ap.add_argument("--depth-weights", type=Path, default=None,
+                    help="depth weights for the model rows (default: the bundled ones)")
     ap.add_argument("--out", type=Path, default=Path("results/capture_variants"))
     args = ap.parse_args(argv)
     t0 = time.time()
     inputs = {"model": dict(layout="model", depth="model", doors="model"),
               "oracle": dict(layout="oracle", depth="oracle", doors="oracle")}
+    model_weights = {k: v for k, v in (("layout", args.layout_weights),
+                                       ("depth", args.depth_weights)) if v} or None
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         jobs = []
@@ -65,8 +69,8 @@ def main(argv: list[str] | None = None) -> int:
             for name, src in inputs.items():
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
-                    res = make_plan(cap, **src, weights={"layout": args.layout_weights}
-                                    if args.layout_weights and name == "model" else None)
+                    res = make_plan(cap, **src, weights=model_weights if name == "model"
+                                    else None)
                 s = score_plan(res.plan, cap.ground_truth)
                 rows.append({"preset": preset, "capture": cap_dir.name, "variant": variant,
                              "inputs": name, "width": cap.intrinsics.width,
@@ -79,7 +83,7 @@ def main(argv: list[str] | None = None) -> int:
         w.writeheader()
         w.writerows(rows)
     variants = ["as_stored", *args.variants]
-    which = f"layout weights {args.layout_weights} and the " if args.layout_weights else ""
+    which = "".join(f"{k} weights {v} and the " for k, v in (model_weights or {}).items())
     lines = [
         "# Plan error on contract-format variants of the same captures",
         "",
