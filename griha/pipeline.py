@@ -429,6 +429,8 @@ class Inputs:
         seconds: time spent on each source (file reading or networks).
         images: the RGB photos read for the networks (empty with oracle inputs), kept so that
             later steps need not decode them again.
+        stage1_key: what produced them (:func:`stage1_key`), which :func:`make_plan` checks
+            before reusing them; None for inputs made by :func:`load_inputs` directly.
     """
 
     layouts: dict[str, NDArray[np.uint8]]
@@ -440,7 +442,6 @@ class Inputs:
     seconds: dict[str, float] = field(default_factory=dict)
     room_floor_y: dict[str, float] = field(default_factory=dict)
     images: dict[str, NDArray[np.uint8]] = field(default_factory=dict)
-    #: what produced them (:func:`make_plan`'s check before reusing them)
     stage1_key: tuple | None = None
 
 
