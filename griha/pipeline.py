@@ -702,7 +702,8 @@ def load_inputs(
             depths = {f.id: capture.load_depth(f) for f in depth_frames}
         else:
             predictor = _predictor("depth", weights.get("depth"))
-            preds = predictor.predict(image_batch(depth_frames))
+            preds = predictor.predict(image_batch(depth_frames), focal=[
+                f.intrinsics.fx / f.intrinsics.width for f in depth_frames])
             depths = {f.id: np.asarray(p, dtype=np.float32) for f, p in zip(depth_frames, preds,
                                                                                strict=True)}
         heights = _camera_heights(capture, layouts, depths)

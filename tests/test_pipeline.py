@@ -291,7 +291,7 @@ def test_floor_from_mis_scaled_model_depth_is_self_calibrated(tmp_path, monkeypa
     capture = read_capture(root)
 
     class FarDepth:  # the oracle depth, scaled: a network whose scale is off
-        def predict(self, images):
+        def predict(self, images, focal=None):
             assert len(images) == len(capture.frames)  # every photo has an oracle layout
             return [1.08 * capture.load_depth(f) for f in capture.frames]
 

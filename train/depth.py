@@ -58,6 +58,7 @@ def run(cfg: DictConfig) -> dict[str, float]:
             out_dir / "weights" / "depth.pt",
             normalisation=model.loss.norm,
             image_size=list(size),
+            focal_norm=cfg.data.get("focal_norm"),
             meta={
                 "task": cfg.get("task"),
                 "seed": int(cfg.seed),

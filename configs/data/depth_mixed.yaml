@@ -11,6 +11,7 @@ image_size: [160, 120]  # (W, H) network input; the output is half of it
 max_frames: null        # cap per dataset and split, for quick runs
 synth_val_frames: 150   # evenly spread over the presets' val floors
 cache: true
+focal_norm: null        # express depth for this fx / width (see griha.data.depth); null: as stored
 batch_size: 8
 num_workers: 0
 train:
@@ -21,6 +22,7 @@ train:
     image_size: ${data.image_size}
     cache: ${data.cache}
     max_frames: ${data.max_frames}
+    focal_norm: ${data.focal_norm}
     augment: &augment
       _target_: griha.data.depth.DepthAugment
       flip: 0.5
@@ -32,6 +34,7 @@ train:
     image_size: ${data.image_size}
     cache: ${data.cache}
     max_frames: ${data.max_frames}
+    focal_norm: ${data.focal_norm}
     augment: *augment
 train_repeat: [1, 4]    # times each training dataset is listed (one object, one cache)
 val:
@@ -42,12 +45,14 @@ val:
     image_size: ${data.image_size}
     cache: ${data.cache}
     max_frames: ${data.synth_val_frames}
+    focal_norm: ${data.focal_norm}
   - _target_: griha.data.depth.RGBDFolderDataset
     root: ${data.rgbd_root}
     split: val
     image_size: ${data.image_size}
     cache: ${data.cache}
     max_frames: ${data.max_frames}
+    focal_norm: ${data.focal_norm}
 test:
   - _target_: griha.data.depth.CaptureDepthDataset
     root: ${data.root}
@@ -56,9 +61,11 @@ test:
     image_size: ${data.image_size}
     cache: ${data.cache}
     max_frames: ${data.max_frames}
+    focal_norm: ${data.focal_norm}
   - _target_: griha.data.depth.RGBDFolderDataset
     root: ${data.rgbd_root}
     split: test
     image_size: ${data.image_size}
     cache: ${data.cache}
     max_frames: ${data.max_frames}
+    focal_norm: ${data.focal_norm}

@@ -106,7 +106,13 @@ class DepthAugment:
 
 
 class _DepthBase(Dataset):
-    """Shared loading, resizing, augmentation and in-memory caching."""
+    """Shared loading, resizing, augmentation and in-memory caching.
+
+    ``focal_norm`` (focal length over image width): when given, every depth map is expressed
+    for that focal length, ``Z * focal_norm / (fx / W)`` (a photo taken with a longer lens
+    shows the scene as a shorter one would from nearer), so that a network need not guess
+    the camera's focal length from the photo; the predictor scales back with each photo's own.
+    """
 
     def __init__(
         self,
@@ -114,7 +120,9 @@ class _DepthBase(Dataset):
         augment: DepthAugment | bool | None,
         cache: bool,
         max_depth: float,
+        focal_norm: float | None = None,
     ) -> None:
+        self.focal_norm = None if focal_norm is None else float(focal_norm)
         self.image_size = None if image_size is None else (int(image_size[0]), int(image_size[1]))
         if augment is True:
             augment = DepthAugment()
@@ -124,6 +132,10 @@ class _DepthBase(Dataset):
         self._cache: dict[str, tuple[NDArray[np.uint8], NDArray[np.float32]]] = {}
 
     def _load(self, index: int) -> tuple[NDArray[np.uint8], NDArray[np.float32]]:
+        raise NotImplementedError
+
+    def focal_px(self, index: int) -> float:
+        """The focal length ``fx`` of sample ``index``'s stored image, pixels."""
         raise NotImplementedError
 
     def sample_name(self, index: int) -> str:  # pragma: no cover - overridden
@@ -136,6 +148,8 @@ class _DepthBase(Dataset):
         if key in self._cache:
             return self._cache[key]
         image, depth = self._load(index)
+        if self.focal_norm is not None:
+            depth = depth * np.float32(self.focal_norm * image.shape[1] / self.focal_px(index))
         image, depth = resize_pair(image, depth, self.image_size)
         if self.cache:
             self._cache[key] = (image, depth)
@@ -181,6 +195,8 @@ class CaptureDepthDataset(_DepthBase):
         max_frames: use at most this many frames (evenly spread), for quick runs.
         missing_ok: skip search folders that do not exist yet (a dataset still being
             written); :meth:`refresh` picks up what appeared since.
+        focal_norm: express depth for this focal length over image width (see
+            :class:`_DepthBase`); None: as stored.
 
     Raises:
         FileNotFoundError: when no capture with depth is found.
@@ -197,8 +213,9 @@ class CaptureDepthDataset(_DepthBase):
         max_depth: float = 10.0,
         max_frames: int | None = None,
         missing_ok: bool = False,
+        focal_norm: float | None = None,
     ) -> None:
-        super().__init__(image_size, augment, cache, max_depth)
+        super().__init__(image_size, augment, cache, max_depth, focal_norm)
         self.root = Path(root)
         if presets:
             self.search = [self.root / p / split if split else self.root / p for p in presets]
@@ -255,6 +272,10 @@ class CaptureDepthDataset(_DepthBase):
         capture, frame, _ = self.items[index]
         return capture.load_image(frame), capture.load_depth(frame)
 
+    def focal_px(self, index: int) -> float:
+        """The frame's ``fx`` (pixels of its stored image)."""
+        return float(self.items[index][1].intrinsics.fx)
+
 
 class RGBDFolderDataset(_DepthBase):
     """RGB + uint16-millimetre depth + pose folders (the 7-Scenes layout).
@@ -262,7 +283,8 @@ class RGBDFolderDataset(_DepthBase):
     Args:
         root: the folder with ``frame-NNNNNN.{color.jpg,depth.png,pose.txt}``.
         split: a key of :data:`SEVEN_SCENES_SPLIT` or a (first, end) frame-number range.
-        image_size, augment, cache, max_depth, max_frames: as :class:`CaptureDepthDataset`.
+        image_size, augment, cache, max_depth, max_frames, focal_norm: as
+            :class:`CaptureDepthDataset`.
 
     Attributes:
         frames: (frame number, colour path) of the selected frames, in order.
@@ -278,8 +300,9 @@ class RGBDFolderDataset(_DepthBase):
         cache: bool = False,
         max_depth: float = 10.0,
         max_frames: int | None = None,
+        focal_norm: float | None = None,
     ) -> None:
-        super().__init__(image_size, augment, cache, max_depth)
+        super().__init__(image_size, augment, cache, max_depth, focal_norm)
         self.root = Path(root)
         if not self.root.is_dir():
             raise FileNotFoundError(f"RGB-D folder {self.root} does not exist")
@@ -319,6 +342,18 @@ class RGBDFolderDataset(_DepthBase):
 
     def __len__(self) -> int:
         return len(self.frames)
+
+    def focal_px(self, index: int) -> float:
+        """``fx`` of ``camera-intrinsics.txt`` (pixels of the stored images).
+
+        Raises:
+            ValueError: when the folder has no ``camera-intrinsics.txt`` (needed with
+                ``focal_norm``).
+        """
+        if self.intrinsics is None:
+            raise ValueError(f"{self.root / 'camera-intrinsics.txt'}: missing; focal_norm needs "
+                             "the camera's focal length")
+        return self.intrinsics[0]
 
     def sample_name(self, index: int) -> str:
         """``frame-NNNNNN``."""

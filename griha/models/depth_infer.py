@@ -37,6 +37,7 @@ def export_weights(
     normalisation: Any,
     image_size: Sequence[int],
     meta: dict[str, Any] | None = None,
+    focal_norm: float | None = None,
 ) -> Path:
     """Write a DenseDepth network as an fp16 weights file (format in the module docstring).
 
@@ -45,6 +46,8 @@ def export_weights(
         path: output file.
         normalisation: the loss's :class:`~griha.models.losses.depth.DepthNormalisation`.
         image_size: (W, H) network input size.
+        focal_norm: the focal length over image width the training depth was expressed for
+            (``data.focal_norm``), stored for :class:`DepthPredictor`; None: none.
         meta: anything worth recording (command, commit, metrics).
     """
     width = net.bottleneck.out_channels / net.bottleneck.in_channels
@@ -58,6 +61,7 @@ def export_weights(
             "max_depth": float(normalisation.max_depth),
         },
         "image_size": [int(image_size[0]), int(image_size[1])],
+        **({"focal_norm": float(focal_norm)} if focal_norm is not None else {}),
         "state_dict": {
             k: (v.detach().cpu().half() if v.is_floating_point() else v.detach().cpu())
             for k, v in net.state_dict().items()
@@ -80,6 +84,9 @@ class DepthPredictor:
             resized back to each photo's own size.
         batch_size: photos per forward pass.
         device: torch device.
+        focal_norm: the focal length over image width the network's depth is expressed for
+            (trained with ``data.focal_norm``); each photo's depth is scaled by its own
+            ``(fx / W) / focal_norm`` when :meth:`predict` is given it. None: as predicted.
     """
 
     def __init__(
@@ -89,7 +96,9 @@ class DepthPredictor:
         image_size: Sequence[int],
         batch_size: int = 8,
         device: str | torch.device = "cpu",
+        focal_norm: float | None = None,
     ) -> None:
+        self.focal_norm = focal_norm
         self.net = net.to(device).eval()
         self.norm = normalisation
         self.image_size = (int(image_size[0]), int(image_size[1]))
@@ -127,14 +136,18 @@ class DepthPredictor:
         net = DenseDepth(blob["net"]["encoder"], blob["net"]["decoder_width"])
         net.load_state_dict({k: v.float() for k, v in blob["state_dict"].items()})
         norm = DepthNormalisation(**blob["normalisation"])
-        return cls(net, norm, blob["image_size"], batch_size=batch_size, device=device)
+        return cls(net, norm, blob["image_size"], batch_size=batch_size, device=device,
+                   focal_norm=blob.get("focal_norm"))
 
     @torch.no_grad()
-    def predict(self, images: Sequence[NDArray[np.uint8]]) -> list[NDArray[np.float32]]:
+    def predict(self, images: Sequence[NDArray[np.uint8]],
+                focal: Sequence[float] | None = None) -> list[NDArray[np.float32]]:
         """Z depth of each photo.
 
         Args:
             images: (H, W, 3) uint8 RGB photos (sizes may differ).
+            focal: each photo's focal length over its width (``fx / W``), for weights with a
+                ``focal_norm``; None: the depth as predicted (for the normalised focal length).
 
         Returns:
             One (H, W) float32 depth map in metres per photo, at the photo's own size.
@@ -142,6 +155,9 @@ class DepthPredictor:
         import cv2
 
         w, h = self.image_size
+        if focal is not None and len(focal) != len(images):
+            raise ValueError(f"focal: expected {len(images)} values (one per photo), got "
+                             f"{len(focal)}")
         batch: list[NDArray[np.uint8]] = []
         for i, img in enumerate(images):
             img = np.asarray(img)
@@ -161,6 +177,8 @@ class DepthPredictor:
             depth = self.norm.to_metres(y)[:, 0].float().cpu().numpy()
             for j, d in enumerate(depth):
                 src = images[start + j]
+                if self.focal_norm is not None and focal is not None:
+                    d = d * np.float32(focal[start + j] / self.focal_norm)
                 size = (src.shape[1], src.shape[0])
                 out.append(cv2.resize(d, size, interpolation=cv2.INTER_LINEAR).astype(np.float32))
         return out

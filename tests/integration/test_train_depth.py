@@ -44,6 +44,7 @@ def data_roots(tmp_path_factory):
             kitchen / f"frame-{n:06d}.color.jpg")
         cv2.imwrite(str(kitchen / f"frame-{n:06d}.depth.png"), np.full((48, 64), 1800, np.uint16))
         np.savetxt(kitchen / f"frame-{n:06d}.pose.txt", np.eye(4))
+    np.savetxt(kitchen / "camera-intrinsics.txt", [[58.5, 0, 32], [0, 58.5, 24], [0, 0, 1]])
     return {"synth": synth, "kitchen": kitchen}
 
 
@@ -101,7 +102,7 @@ def test_one_step_run_writes_record_logs_checkpoint_and_weights(tmp_path, data_r
 def test_every_experiment_fast_dev_run(tmp_path, data_roots, exp):
     extra = []
     if exp in ("depth_finetune_7scenes", "depth_mixed_cpu", "depth_mixed_cpu_ema",
-               "depth_large_cpu_ema", "depth_large_cpu_ema_real"):
+               "depth_large_cpu_ema", "depth_large_cpu_ema_real", "depth_focal_cpu_ema"):
         # they start from weights
         extra += [f"model.init_weights={_tiny_weights(tmp_path / 'init.pt')}"]
     cfg = _cfg(tmp_path, data_roots, [
