@@ -35,7 +35,10 @@ def evaluate(predictor: DepthPredictor, dataset, name: str, batch: int = 16) -> 
     for start in range(0, len(dataset), batch):
         idx = list(range(start, min(start + batch, len(dataset))))
         pairs = [dataset._load(i) for i in idx]  # stored size, no resizing
-        preds = predictor.predict([p[0] for p in pairs])
+        # weights trained for one focal length scale back by each photo's own
+        focal = ([dataset.focal_px(i) / p[0].shape[1] for i, p in zip(idx, pairs, strict=True)]
+                 if predictor.focal_norm is not None else None)
+        preds = predictor.predict([p[0] for p in pairs], focal=focal)
         for i, (_, gt), pred in zip(idx, pairs, preds, strict=True):
             for protocol, scaled in (("raw", False), ("median", True)):
                 try:

@@ -55,7 +55,8 @@ def main(argv: list[str] | None = None) -> int:
             frames = [f for f in cap.frames if f.depth is not None]
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
-                preds = predictor.predict([cap.load_image(f) for f in frames])
+                preds = predictor.predict([cap.load_image(f) for f in frames], focal=[
+                    f.intrinsics.fx / f.intrinsics.width for f in frames])
             for f, pred in zip(frames, preds, strict=True):
                 gt = cap.load_depth(f)
                 ok = (gt > 0) & (gt <= 10)

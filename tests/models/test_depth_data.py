@@ -130,3 +130,26 @@ def test_capture_dataset_refresh_picks_up_new_captures(tmp_path):
     assert ds.sample_name(0).startswith("offices/") and ds.sample_name(5).startswith("labs/")
     dm = DepthDataModule(ds, ds, batch_size=2)
     assert len(dm.train_dataloader().dataset) == 6
+
+
+def test_focal_norm_expresses_depth_for_one_focal_length(tmp_path):
+    """Hand-worked: the kitchen folder's fx is 58.5 px at 64 px width (fx / W = 0.914); for
+    fx / W = 0.75 its 1.5 m become 1.5 * 0.75 / 0.914 = 1.2308 m (also after resizing, which
+    keeps fx / W). A capture's frames use their own intrinsics."""
+    kitchen = write_rgbd_folder(tmp_path / "kitchen")
+    plain = RGBDFolderDataset(kitchen, split="train", image_size=(32, 24))
+    norm = RGBDFolderDataset(kitchen, split="train", image_size=(32, 24), focal_norm=0.75)
+    d0, d1 = plain[0]["depth"], norm[0]["depth"]
+    valid = plain[0]["mask"]
+    assert torch.equal(valid, norm[0]["mask"])
+    assert d1[valid].numpy() == pytest.approx(1.5 * 0.75 / (58.5 / 64), rel=1e-5)
+    assert d0[valid].numpy() == pytest.approx(1.5, rel=1e-5)
+    root = write_synth_tree(tmp_path / "synth", presets=("labs",))
+    caps = CaptureDepthDataset(root, presets=["labs"], split="train")
+    capn = CaptureDepthDataset(root, presets=["labs"], split="train", focal_norm=0.75)
+    k = caps.items[0][1].intrinsics
+    ratio = capn[0]["depth"][capn[0]["mask"]] / caps[0]["depth"][caps[0]["mask"]]
+    assert ratio.numpy() == pytest.approx(0.75 * k.width / k.fx, rel=1e-5)
+    (kitchen / "camera-intrinsics.txt").unlink()
+    with pytest.raises(ValueError, match="camera-intrinsics.txt: missing"):
+        RGBDFolderDataset(kitchen, split="train", focal_norm=0.75)[0]

@@ -51,3 +51,22 @@ def test_missing_and_bad_weights(tmp_path, weights):
         DepthPredictor.from_weights(bad)
     with pytest.raises(ValueError, match=r"images\[0\]"):
         DepthPredictor.from_weights(weights).predict([np.zeros((4, 4), np.uint8)])
+
+
+def test_focal_norm_weights_scale_each_photo_by_its_focal_length(weights, tmp_path):
+    """Weights trained with ``data.focal_norm`` predict depth for that fx / W; a photo with
+    twice that focal length is twice as far."""
+    blob = torch.load(weights, weights_only=True)
+    net = DenseDepth("densenet121", decoder_width=0.125)
+    net.load_state_dict({k: v.float() for k, v in blob["state_dict"].items()})
+    path = export_weights(net, tmp_path / "focal.pt", image_size=[64, 48], focal_norm=0.75,
+                          normalisation=DepthNormalisation("inverse", 0.1, 10.0))
+    plain, focal = DepthPredictor.from_weights(weights), DepthPredictor.from_weights(path)
+    assert plain.focal_norm is None and focal.focal_norm == 0.75
+    img = np.random.default_rng(1).integers(0, 255, (48, 64, 3), dtype=np.uint8)
+    base = plain.predict([img])[0]
+    same, far = focal.predict([img, img], focal=[0.75, 1.5])
+    assert focal.predict([img])[0] == pytest.approx(base)  # no focal given: as predicted
+    assert same == pytest.approx(base, rel=1e-5) and far == pytest.approx(2 * base, rel=1e-5)
+    with pytest.raises(ValueError, match="focal: expected 1 values"):
+        focal.predict([img], focal=[0.75, 0.75])
