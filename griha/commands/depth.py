@@ -23,6 +23,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="depth weights file (default: data/weights/depth.pt)")
     parser.add_argument("--batch-size", type=int, default=8, help="photos per forward pass")
     parser.add_argument("--no-preview", action="store_true", help="skip the coloured previews")
+    parser.add_argument("--focal", type=float, default=None,
+                        help="the photos' focal length over image width (fx / W), for weights "
+                             "trained for one focal length (data.focal_norm); default: theirs")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -62,7 +65,11 @@ def run(args: argparse.Namespace) -> int:
     except ModelUnavailableError as exc:
         print(f"griha depth: {exc}", file=sys.stderr)
         return 1
-    depths = predictor.predict(images)
+    if args.focal is not None and not args.focal > 0:
+        print(f"griha depth: --focal: expected fx / width > 0, got {args.focal}", file=sys.stderr)
+        return 1
+    depths = predictor.predict(images, focal=None if args.focal is None
+                               else [args.focal] * len(images))
     args.out.mkdir(parents=True, exist_ok=True)
     for p, depth in zip(args.images, depths, strict=True):
         write_depth_png(args.out / f"{p.stem}.png", depth)
