@@ -2,9 +2,10 @@
 
 Sources (all under ``results/``):
 
-- Table 1 (depth): ``depth_mixed_cpu_ema.csv`` (bundled model), ``depth_mixed_cpu.csv`` (its
-  second stage), ``depth_synth_cpu.csv`` (its first, synthetic-only stage) and
-  ``depth_finetune_7scenes.csv`` (the 7-Scenes fine-tuned model), written by ``eval/depth.py``.
+- Table 1 (depth): ``depth_focal_cpu_ema.csv`` (bundled model), ``depth_mixed_cpu_ema.csv``
+  and ``depth_mixed_cpu.csv`` (its third and second stages), ``depth_synth_cpu.csv`` (its
+  first, synthetic-only stage) and ``depth_finetune_7scenes.csv`` (the 7-Scenes fine-tuned
+  model), written by ``eval/depth.py``.
 - Table 2 (layout): ``layout_synth.csv`` (per photo) written by ``eval/layout.py``.
 - Table 3 (plans): ``runs/plans/*.json`` written by ``eval/tables.py`` jobs.
 - Cross-device figure: the Table 3 runs with a device profile set.
@@ -100,13 +101,14 @@ def _csv_comment(path: Path) -> str:
 def table1(results: Path) -> str | None:
     """Table 1, depth: per synthetic preset and on 7-Scenes.
 
-    Rows: the bundled model, its second and synthetic-only first stages, and the first stage
+    Rows: the bundled model, its third, second and synthetic-only first stages, and the first stage
     fine-tuned on 7-Scenes alone (on 7-Scenes).
     """
     cols = ["delta1", "abs_rel", "rmse", "ssim", "psnr"]
     body = []
     for name, label, only_7scenes in (
-        ("depth_mixed_cpu_ema.csv", "bundled `depth.pt` (stage 3, weight average)", False),
+        ("depth_focal_cpu_ema.csv", "bundled `depth.pt` (stage 4, one focal length)", False),
+        ("depth_mixed_cpu_ema.csv", "stage 3 (weight average)", False),
         ("depth_mixed_cpu.csv", "stage 2 (synthetic + 7-Scenes)", False),
         ("depth_synth_cpu.csv", "stage 1 alone (synthetic only)", False),
         ("depth_finetune_7scenes.csv", "stage 1 fine-tuned on 7-Scenes alone", True),
@@ -213,8 +215,9 @@ def render_all(results_dir: str | Path, commit: str) -> str:
     t1 = table1(results)
     parts.append("### Table 1 — depth (synthetic test split, 7-Scenes)\n")
     parts.append("Command: `python eval/depth.py --weights data/weights/depth.pt --tag "
-                 "mixed_cpu_ema` (the stage-2, stage-1 and fine-tuned rows: the same command on "
-                 "their weights, tags `mixed_cpu`, `synth_cpu` and `finetune_7scenes`; see "
+                 "focal_cpu_ema` (the stage-3, stage-2, stage-1 and fine-tuned rows: the same "
+                 "command on their weights, tags `mixed_cpu_ema`, `mixed_cpu`, `synth_cpu` and "
+                 "`finetune_7scenes`; see "
                  "`data/weights/depth.md`); 7-Scenes "
                  "test = frames 480–598 of the same kitchen sequence, not used for training; "
                  "`median`: after per-image median scaling. SSIM and "

@@ -21,7 +21,7 @@ def test_render_from_committed_files(tmp_path):
         assert f"| {preset} | GRIHA (paper, *quoted*) |" in text
         assert f"{area:.2f} | {aspect:.2f}" in text
     # Table 1 comes straight from the committed CSV (its run-record comment line skipped).
-    assert ("| bundled `depth.pt` (stage 3, weight average) | synth-classrooms-test | raw | 90 | "
+    assert ("| bundled `depth.pt` (stage 4, one focal length) | synth-classrooms-test | raw | 90 | "
             "0.91 | 0.05 |") in text
     assert (results / "tables.md").read_text() == text
     assert (results / "table3_plans.csv").is_file()
