@@ -73,7 +73,10 @@ def main(argv: list[str] | None = None) -> int:
         "(no ImageNet weights).",
         f"- Input {blob['image_size'][0]}x{blob['image_size'][1]} RGB (any photo is resized to "
         "it; the depth is resized back), output Z depth in metres, normalisation "
-        f"`{blob['normalisation']}`.",
+        f"`{blob['normalisation']}`"
+        + (f"; learned for one focal length, fx / width = {blob['focal_norm']}: each photo's "
+           "depth is multiplied by its own fx / width over that (`DepthPredictor.predict`'s "
+           "`focal`)." if blob.get("focal_norm") is not None else "."),
         f"- Training command: `python {' '.join(record.get('argv', []))}`",
         f"- Task `{blob['meta'].get('task')}`, seed {blob['meta'].get('seed')}, commit "
         f"`{record.get('commit')}`, torch {record.get('torch')}, finished "
