@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import json
 import sys
 import time
 import warnings
@@ -51,20 +50,19 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         for cap_dir in tqdm(caps, desc=preset):
             cap = read_capture(cap_dir, check_files=False)
-            device = (json.loads((cap_dir / "capture.json").read_text()).get("device") or {})
             frames = [f for f in cap.frames if f.depth is not None]
+            focal = [f.intrinsics.fx / f.intrinsics.width for f in frames]
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
-                preds = predictor.predict([cap.load_image(f) for f in frames], focal=[
-                    f.intrinsics.fx / f.intrinsics.width for f in frames])
-            for f, pred in zip(frames, preds, strict=True):
+                preds = predictor.predict([cap.load_image(f) for f in frames], focal=focal)
+            for f, fw, pred in zip(frames, focal, preds, strict=True):
                 gt = cap.load_depth(f)
                 ok = (gt > 0) & (gt <= 10)
                 if not ok.any():
                     continue
                 rows.append({"preset": preset, "capture": cap_dir.name, "frame": f.id,
-                             "device": device.get("model", "unknown"),
-                             "fx_over_width": f.intrinsics.fx / f.intrinsics.width,
+                             "device": cap.device_model or "unknown",
+                             "fx_over_width": fw,
                              "scale": float(np.median(pred[ok] / gt[ok]))})
     args.out.parent.mkdir(parents=True, exist_ok=True)
     with open(args.out.with_suffix(".csv"), "w", newline="") as fh:

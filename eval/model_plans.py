@@ -117,6 +117,7 @@ def main(argv: list[str] | None = None) -> int:
     variants = [parse_variant(v) for v in (args.variant or
                                            ["default", "no-ceiling-rescue:ceiling_rescue=false"])]
     t0 = time.time()
+    weights = {"layout": args.layout_weights} if args.layout_weights else None
     rows = []
     for preset in args.presets:
         caps = collect(args.roots, args.splits, args.limit, args.bench, preset)
@@ -137,9 +138,7 @@ def main(argv: list[str] | None = None) -> int:
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
                     options = PlanOptions(**opts)
-                    weights = {"layout": args.layout_weights} if args.layout_weights else None
-                    key = stage1_key("floorplane", "oracle", "model", "none",
-                                     options.resolved("floorplane", "model"), weights)
+                    key = stage1_key("floorplane", "oracle", "model", "none", options, weights)
                     res = make_plan(capture, layout="model", depth="oracle", doors="none",
                                     options=options, weights=weights, inputs=done.get(key))
                     done[key] = res.inputs

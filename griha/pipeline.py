@@ -449,8 +449,8 @@ def stage1_key(method: str, depth: str, layout: str, doors: str, opts: PlanOptio
                weights: Mapping[str, str | Path] | None = None) -> tuple:
     """What stage 1 (:func:`load_inputs`, the upright turns) reads: sources, weights, options.
 
-    Calls of :func:`make_plan` on one capture whose keys agree (``opts`` resolved, as
-    :meth:`PlanOptions.resolved` gives them) may share stage 1's ``inputs``.
+    Calls of :func:`make_plan` on one capture whose keys agree may share stage 1's ``inputs``
+    (``opts`` as given or resolved: none of the fields read has a per-method default).
     """
     return (method, depth, layout, doors, opts.upright, opts.use_door_photos,
             opts.floor == "depth", opts.door_score, opts.door_photo_score,
@@ -1439,15 +1439,15 @@ def make_plan(
 
         capture = upright_capture(capture)
         turns = dict(getattr(capture, "turns", {}))
+    key = stage1_key(method, depth, layout, doors, opts, weights)
     if inputs is None:
         inputs = load_inputs(capture, method=method, depth=depth, layout=layout, doors=doors,
                              options=opts, weights=weights)
-        inputs.stage1_key = stage1_key(method, depth, layout, doors, opts, weights)
+        inputs.stage1_key = key
     else:
-        if inputs.stage1_key != stage1_key(method, depth, layout, doors, opts, weights):
+        if inputs.stage1_key != key:
             raise PipelineError(
-                f"inputs: made with {inputs.stage1_key}, not reusable with "
-                f"{stage1_key(method, depth, layout, doors, opts, weights)}")
+                f"inputs: made with {inputs.stage1_key}, not reusable with {key}")
         missing = sorted({f.id for f in capture.frames if f.kind == "corner"} - set(inputs.layouts))
         if missing:
             raise PipelineError(f"inputs: no layout for frame(s) {', '.join(missing[:5])}")

@@ -11,15 +11,12 @@ Batch-norm running statistics are averaged like the weights.
 from __future__ import annotations
 
 import hashlib
+import io
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 __all__ = ["average_weights"]
-
-
-def _sha256(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
 def average_weights(paths: Sequence[str | Path]) -> dict[str, Any]:
@@ -44,11 +41,13 @@ def average_weights(paths: Sequence[str | Path]) -> dict[str, Any]:
     paths = [Path(p) for p in paths]
     if len(paths) < 2:
         raise ValueError(f"average_weights: need two weights files or more, got {len(paths)}")
-    blobs = []
+    blobs, digests = [], []
     for p in paths:
         if not p.is_file():
             raise FileNotFoundError(f"{p}: no such weights file")
-        blob = torch.load(p, map_location="cpu", weights_only=False)
+        raw = p.read_bytes()  # read once: hashed and loaded
+        digests.append(hashlib.sha256(raw).hexdigest())
+        blob = torch.load(io.BytesIO(raw), map_location="cpu", weights_only=False)
         if not isinstance(blob, dict) or "state_dict" not in blob or "format" not in blob:
             raise ValueError(f"{p}: not an exported griha weights file (no format/state_dict)")
         blobs.append(blob)
@@ -76,5 +75,6 @@ def average_weights(paths: Sequence[str | Path]) -> dict[str, Any]:
         else:
             state[k] = v.clone()
     meta = dict(first.get("meta") or {})
-    meta["average_of"] = [{"path": str(p), "sha256": _sha256(p)} for p in paths]
+    meta["average_of"] = [{"path": str(p), "sha256": d} for p, d in zip(paths, digests,
+                                                                        strict=True)]
     return {**first, "state_dict": state, "meta": meta}
