@@ -258,6 +258,19 @@ class PlanOptions:
             better on the train split (2.71 / 3.79 / 4.39 % against 2.78 / 3.83 / 4.55 % area)
             but mixed on the benchmark floors (aspect 1.94 / 2.60 / 2.85 % against 2.52 /
             2.31 / 2.60 %), 0.03 worse (``results/model_plans_corner_wall_sd.md``).
+        wall_photo_offset: floor-plane: a photo with several runs in a wall's group counts
+            once with the run farthest out (``"outer"``: a wall's foot is the farthest
+            boundary a photo sees there, furniture only adds runs in front of it) or with
+            their mean (``"mean"``); see :func:`~griha.geometry.walls.fit_room_rectangle`.
+            With the layout network rooms came out too small in offices and labs (mean
+            signed area -2.3 / -2.8 %, 0.0 % in classrooms, train split). ``"outer"`` against
+            ``"mean"``, area MAPE classrooms / offices / labs (``python eval/model_plans.py
+            --variant default --variant photo-mean:wall_photo_offset=mean``,
+            ``results/model_plans_photo_offset_*.md``): train split, 20 captures per preset
+            (the selection set) 2.96 / 3.45 / 3.92 against 2.78 / 3.83 / 4.55 %; test split
+            (5 per preset) 3.59 / 4.74 / 4.96 against 3.88 / 4.41 / 4.83 %; benchmark floors
+            (Table 3) 5.70 / 5.15 / 7.46 against 5.81 / 6.18 / 7.14 %. True layouts give one
+            segment per wall label, so nothing changes with them.
         upright: turn photos stored sideways or upside down (by their pose's gravity; a phone
             held in portrait whose app stores the sensor's landscape image and pose) upright
             before the networks and the boundary extraction see them (see
@@ -386,6 +399,7 @@ class PlanOptions:
     corner_adjust: bool | None = None
     corner_ray_sd: float = 0.01
     corner_wall_sd: float = 0.05
+    wall_photo_offset: Literal["mean", "outer"] = "outer"
 
     def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
         """The options with method (and layout source) defaults filled in."""
@@ -1286,7 +1300,8 @@ def solve_rooms(
                                          support=options.wall_support, corner_rays=rays,
                                          corner_adjust=bool(options.corner_adjust),
                                          ray_sd=options.corner_ray_sd,
-                                         wall_sd=options.corner_wall_sd)
+                                         wall_sd=options.corner_wall_sd,
+                                         photo_offset=options.wall_photo_offset)
                 rep.polygon, rep.frames = ensure_ccw(fit.polygon), fit.frames
                 rep.segments = segs
                 rep.warnings.extend(fit.warnings)

@@ -194,6 +194,7 @@ def fit_room_rectangle(
     corner_adjust: bool = False,
     wall_sd: float = 0.05,
     ray_sd: float = 0.01,
+    photo_offset: str = "mean",
 ) -> RoomFit:
     """Fit a rectangular room to all of its photos' wall segments together.
 
@@ -203,7 +204,8 @@ def fit_room_rectangle(
     (single linkage, ``merge_distance`` metres); on each axis the best-supported group on
     either side of the cameras is a wall (or, with ``support="consensus"``, the offset most
     photos agree on), whose offset is the mean of its segments' offsets
-    after rejecting outliers (3 MAD, each photo counting once). The room is the rectangle of
+    after rejecting outliers (3 MAD, each photo counting once: the mean of its segments in the
+    group, or with ``photo_offset="outer"`` the one farthest out). The room is the rectangle of
     the four walls; with ``fixed_directions=False`` each wall is instead a free robust line
     through all its points and the polygon has the four lines' intersections as corners.
 
@@ -233,6 +235,11 @@ def fit_room_rectangle(
         wall_sd: metres, ``corner_adjust``: the standard deviation of a wall's offset from one
             photo (or the spread of its photos' offsets, if larger).
         ray_sd: radians, ``corner_adjust``: the standard deviation of a corner ray's azimuth.
+        photo_offset: how a photo with several segments in a wall's group counts once:
+            ``"mean"``, their offsets' mean; ``"outer"``, the offset farthest from the room's
+            cameras. A wall's foot is the farthest boundary a photo sees on that side:
+            furniture along the wall only adds runs in front of it (a learned boundary that
+            stops at a desk), never behind.
 
     Returns:
         The :class:`RoomFit`.
@@ -240,6 +247,8 @@ def fit_room_rectangle(
     Raises:
         RoomFitError: when a side of the room has no wall (the message names it).
     """
+    if photo_offset not in ("mean", "outer"):
+        raise ValueError(f"photo_offset: expected 'mean' or 'outer', got {photo_offset!r}")
     if not segments:
         raise RoomFitError("no wall-floor boundary seen in any photo")
     warnings: list[str] = []
@@ -302,7 +311,10 @@ def fit_room_rectangle(
             per_frame: dict[str, list[float]] = {}
             for k in g:
                 per_frame.setdefault(segs[k].frame, []).append(float(offs[k]))
-            vals = np.array([np.mean(v) for v in per_frame.values()])
+            if photo_offset == "outer":
+                vals = np.array([max(v) if side > 0 else min(v) for v in per_frame.values()])
+            else:
+                vals = np.array([np.mean(v) for v in per_frame.values()])
             off = _robust_offset(vals, np.ones_like(vals))
             wsegs = [segs[k] for k in g]
             spread = float(vals.max() - vals.min()) if len(vals) > 1 else 0.0

@@ -54,6 +54,25 @@ def test_each_photo_counts_once_and_outlier_photo_is_rejected():
     assert any("candidate walls" in w for w in fit.warnings)
 
 
+@pytest.mark.parametrize("support", ["points", "consensus"])
+def test_a_photo_with_a_run_in_front_of_its_wall_counts_its_outer_run(support):
+    # photo 0 sees the right wall (x = 4) and, in front of it, a desk's foot at x = 3.9 (a
+    # learned boundary that stops at the desk); photo 1 sees the wall alone
+    segs = _segments()
+    desk = segment_from_points("f0", 9, _wall((3.9, 0.5), (3.9, 1.5)), np.array([2.0, 1.5]))
+    mean = fit_room_rectangle(segs + [desk], 0.0, support=support)
+    outer = fit_room_rectangle(segs + [desk], 0.0, support=support, photo_offset="outer")
+    assert mean.polygon[:, 0].max() == pytest.approx((3.95 + 4.0) / 2)  # f0: (3.9 + 4) / 2
+    assert outer.polygon[:, 0].max() == pytest.approx(4.0)
+    # on the left (side -1) the outer run is the smaller offset
+    segs = _segments()
+    desk = segment_from_points("f2", 9, _wall((0.2, 2.5), (0.2, 1.5)), np.array([2.0, 1.5]))
+    outer = fit_room_rectangle(segs + [desk], 0.0, support=support, photo_offset="outer")
+    assert outer.polygon[:, 0].min() == pytest.approx(0.0)
+    with pytest.raises(ValueError, match="photo_offset"):
+        fit_room_rectangle(segs, 0.0, photo_offset="median")
+
+
 def test_rotated_frame():
     theta = np.radians(17)
     R = np.array([[np.cos(theta), -np.sin(theta)], [np.sin(theta), np.cos(theta)]])
