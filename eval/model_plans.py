@@ -149,7 +149,8 @@ def main(argv: list[str] | None = None) -> int:
                 rows.append({"preset": preset, "variant": name, "source": source,
                              "poses": args.poses,
                              "capture": str(cap_dir), "area_mape": s.area_mape,
-                             "aspect_mape": s.aspect_mape, "missing_rooms": len(s.missing),
+                             "aspect_mape": s.aspect_mape, "area_bias": s.area_bias,
+                             "missing_rooms": len(s.missing),
                              "height_err_cm": 100 * float(np.mean(herr)) if herr else np.nan,
                              "height_abs_cm": 100 * float(np.mean(np.abs(herr)))
                              if herr else np.nan})
@@ -175,9 +176,12 @@ def main(argv: list[str] | None = None) -> int:
         "drift of its photos' poses (from `synth.json`; positive: rooms shrunk), mean over "
         "rooms and captures (signed / absolute, cm).",
         "",
+        "Area bias: the mean signed area error of the solved rooms (negative: too small), "
+        "mean over captures.",
+        "",
         "| preset | variant | options | captures | area MAPE % | median | 90th pct. "
-        "| aspect MAPE % | height error cm |",
-        "| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |",
+        "| area bias % | aspect MAPE % | height error cm |",
+        "| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
     for preset in args.presets:
         for name, opts in variants:
@@ -187,9 +191,10 @@ def main(argv: list[str] | None = None) -> int:
             spec = ", ".join(f"{k}={v}" for k, v in opts.items()) or "defaults"
             he = np.nanmean([r["height_err_cm"] for r in sel])
             ha = np.nanmean([r["height_abs_cm"] for r in sel])
+            bias = np.nanmean([r["area_bias"] for r in sel])
             lines.append(f"| {preset} | {name} | {spec} | {len(sel)} | {a.mean():.2f} | "
-                         f"{np.median(a):.2f} | {np.percentile(a, 90):.2f} | {b.mean():.2f} | "
-                         f"{he:+.1f} / {ha:.1f} |")
+                         f"{np.median(a):.2f} | {np.percentile(a, 90):.2f} | {bias:+.2f} | "
+                         f"{b.mean():.2f} | {he:+.1f} / {ha:.1f} |")
     sources = sorted({r["source"] for r in rows})
     if len(sources) > 1:  # the same, per source (a split or the benchmark floors)
         lines += ["", "Per source:", "",

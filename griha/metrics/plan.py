@@ -96,6 +96,22 @@ class PlanScore:
     rooms: list[RoomScore]
     extra_rooms: list[str]
 
+    @property
+    def area_bias(self) -> float:
+        """Mean signed area error of the solved rooms, percent (negative: rooms too small).
+
+        NaN when no room is solved. Unlike ``area_mape`` it tells a scale bias from scatter.
+
+        >>> r = [RoomScore("a", 10.0, 1.0, 9.0, 1.0, 0.1, 0.0, False),
+        ...      RoomScore("b", 10.0, 1.0, 10.5, 1.0, 0.05, 0.0, False)]
+        >>> round(PlanScore(7.5, 0.0, [], r, []).area_bias, 6)
+        -2.5
+        """
+        solved = [r for r in self.rooms if not r.missing and r.area_est is not None]
+        if not solved:
+            return float("nan")
+        return 100.0 * float(np.mean([r.area_est / r.area_gt - 1.0 for r in solved]))
+
     def to_dict(self) -> dict:
         """JSON-ready dict with keys ``area_mape``, ``aspect_mape``, ``missing``, ``rooms``."""
         return {

@@ -36,6 +36,9 @@ def test_pooled_run_scores_every_capture_once_per_variant(tmp_path):
     rows = list(csv.DictReader(open(out.with_suffix(".csv"))))
     assert [r["variant"] for r in rows] == ["default", "off"]
     assert all(0.0 <= float(r["area_mape"]) < 100.0 for r in rows)
+    # the signed mean can be no larger than the mean of the absolute errors
+    assert all(abs(float(r["area_bias"])) <= float(r["area_mape"]) + 1e-9 for r in rows
+               if r["missing_rooms"] == "0")
     text = out.with_suffix(".md").read_text()
     assert "| offices | off | ceiling_rescue=False | 1 |" in text
 
