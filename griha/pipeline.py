@@ -218,7 +218,12 @@ class PlanOptions:
             :mod:`griha.geometry.vanishing`; needs no layout, so it does not inherit a layout
             network's errors; falls back to ``"boundary"`` with a warning when the photos have
             too few edges). None: ``"lines"`` for the floor-plane method with model layouts,
-            ``"boundary"`` otherwise.
+            ``"boundary"`` otherwise. With ``resplit_walls``, ``"boundary"`` takes the angle
+            from lines fitted to the photos' axis runs (:func:`_runs_angle`); the short chords
+            it started from were biased by the boundary's pixel steps (up to 2.7 degrees off
+            with true layouts and poses; with the layout network on the train split, 20
+            captures per preset, area MAPE per room 4.13 / 3.93 / 6.13 -> 3.27 / 3.81 / 4.40
+            %, classrooms / offices / labs; ``"lines"`` gives 2.97 / 3.50 / 4.00 %).
         wall_support: floor-plane: how the wall on each side of a room is chosen among its
             photos' segments, in the room fit and in the floor calibration's wall grouping
             (see :func:`griha.geometry.floorcal.calibrate_floors`): ``"consensus"``, the
@@ -913,7 +918,7 @@ def observe_frames(
                         "wall-ceiling boundary to measure the ceiling height; floor boundary "
                         "hidden by furniture is not corrected")
         if theta is None:
-            theta = _tangent_angle(list(polys.values()))
+            theta = _runs_angle(polys, _tangent_angle(list(polys.values())), options)
         for fid, o in obs.items():
             _resplit_segments(o, polys[fid], theta, options)
             if o.segments and len(o.points) == 0:  # its walls come from the ceiling alone
@@ -1110,6 +1115,36 @@ def _resplit_segments(o: FrameObservation, poly, theta: float, options: PlanOpti
             segs.append(seg)
     if segs:
         o.segments = segs
+
+
+def _runs_angle(polys, theta: float, options: PlanOptions, rounds: int = 2) -> float:
+    """Refine a Manhattan angle from straight lines fitted to the photos' axis runs.
+
+    The runs are split at ``theta`` (:func:`griha.geometry.runs.split_axis_runs`, as
+    :func:`_resplit_segments` does); each run's robust line, weighted by its length, gives
+    the directions (:func:`griha.geometry.manhattan.dominant_direction`). A line through a
+    whole run averages the boundary's pixel steps, which bias the short chords of
+    :func:`_tangent_angle` towards the perpendicular of the viewing ray (with true layouts
+    and poses that angle was off by up to 2.7 degrees).
+    """
+    for _ in range(rounds):
+        angles, weights = [], []
+        for fid, (xy, sigma, cam) in polys.items():
+            if len(xy) < options.min_segment_points:
+                continue
+            r = np.linalg.norm(xy - cam, axis=1)
+            gap = 0.2 + 0.1 * np.maximum(r[:-1], r[1:])
+            for _, idx in split_axis_runs(xy, theta, sigma=sigma, max_gap=gap,
+                                          min_points=options.min_segment_points):
+                seg = segment_from_points(fid, 0, xy[idx], cam,
+                                          min_points=options.min_segment_points)
+                if seg is not None:
+                    angles.append(seg.line.angle)
+                    weights.append(seg.length)
+        if not angles:
+            break
+        theta = dominant_direction(angles, weights)
+    return theta
 
 
 def _tangent_angle(polys, window: int = 6) -> float:

@@ -63,6 +63,55 @@ def test_l_building_in_a_yawed_session_frame(lshape, method):
         assert err < (0.05 if method == "floorplane" else 0.5)
 
 
+def test_resplit_walls_take_the_building_angle_from_their_runs(lshape):
+    # re-split walls with the angle from the boundaries (the path of learned layouts whose
+    # photos have too few straight edges): the runs' lines give the angle the labels give
+    cap = read_capture(lshape)
+    labels = make_plan(cap, options=PlanOptions(shared_walls=False))
+    runs = make_plan(cap, options=PlanOptions(resplit_walls=True, manhattan="boundary",
+                                              shared_walls=False))
+    true = np.degrees(-0.6) % 90
+    assert np.degrees(runs.theta) % 90 == pytest.approx(true, abs=0.1)
+    assert abs(np.degrees(runs.theta - labels.theta) + 45) % 90 - 45 == pytest.approx(
+        0.0, abs=0.05)
+    assert _score(runs, lshape).area_mape < 0.5
+
+
+def _stepped_boundary(phi, cam=(1.0, 1.0), look=(8.0, 6.0), room=(8.0, 6.0), h=1.4,
+                      width=320, f=233.0):
+    """A level photo's floor boundary in the plan as a label map gives it: each column's
+    wall foot (the room's far walls x = 8, y = 6 in a frame turned by ``phi``) rounded to
+    the pixel edge above the first floor pixel, then intersected with the floor."""
+    from griha.pipeline import _point_sigma
+
+    c = np.asarray(cam, float)
+    yaw = np.arctan2(look[1] - c[1], look[0] - c[0])
+    fwd, right = np.array([np.cos(yaw), np.sin(yaw)]), np.array([np.sin(yaw), -np.cos(yaw)])
+    pts = []
+    for u in range(width):
+        az = yaw - np.arctan((u - width / 2) / f)
+        d = np.array([np.cos(az), np.sin(az)])
+        t = min((room[0] - c[0]) / d[0] if d[0] > 0 else np.inf,
+                (room[1] - c[1]) / d[1] if d[1] > 0 else np.inf)
+        v = np.ceil(h * f / (t * np.cos(az - yaw)) + 0.5) - 0.5  # rows below the centre
+        z = h * f / v
+        pts.append(c + z * fwd + (u - width / 2) * z / f * right)
+    rot = np.array([[np.cos(phi), -np.sin(phi)], [np.sin(phi), np.cos(phi)]])
+    xy, cw = np.array(pts) @ rot.T, rot @ c
+    return xy, _point_sigma(xy, cw), cw
+
+
+def test_the_runs_angle_is_not_biased_by_the_boundary_pixel_steps():
+    from griha.pipeline import _runs_angle, _tangent_angle
+
+    phi = np.radians(20.0)
+    polys = {"a": _stepped_boundary(phi), "b": _stepped_boundary(phi, (0.5, 2.0), (8.0, 4.0))}
+    chords = _tangent_angle(list(polys.values()))
+    assert abs(np.degrees(chords - phi)) > 3.0  # short chords follow the pixel steps
+    assert np.degrees(_runs_angle(polys, chords, PlanOptions())) == pytest.approx(20.0,
+                                                                                abs=0.05)
+
+
 def test_floorplane_with_known_floor_reads_no_depth(square, tmp_path):
     cap_dir = shutil.copytree(square, tmp_path / "nodepth")
     shutil.rmtree(cap_dir / "depth")
