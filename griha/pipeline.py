@@ -272,10 +272,12 @@ class PlanOptions:
             ``"mean"``, area MAPE classrooms / offices / labs (``python eval/model_plans.py
             --variant default --variant photo-mean:wall_photo_offset=mean``,
             ``results/model_plans_photo_offset_*.md``): train split, 20 captures per preset
-            (the selection set) 2.96 / 3.45 / 3.92 against 2.78 / 3.83 / 4.55 %; test split
-            (5 per preset) 3.59 / 4.74 / 4.96 against 3.88 / 4.41 / 4.83 %; benchmark floors
-            (Table 3) 5.70 / 5.15 / 7.46 against 5.81 / 6.18 / 7.14 %. True layouts give one
-            segment per wall label, so nothing changes with them.
+            (the selection set) 2.96 / 3.45 / 3.92 against 2.78 / 3.83 / 4.55 %, val split (5
+            per preset, also for selection) 2.82 / 3.35 / 6.07 against 3.28 / 3.71 / 6.41 %;
+            reported: test split (5 per preset) 3.59 / 4.74 / 4.96 against 3.88 / 4.41 / 4.83
+            %, benchmark floors (Table 3) 5.70 / 5.15 / 7.46 against 5.81 / 6.18 / 7.14 %, the
+            6 captures of ``eval/capture_variants.py`` as stored 4.20 against 3.89 %. True
+            layouts give one segment per wall label, so nothing changes with them.
         upright: turn photos stored sideways or upside down (by their pose's gravity; a phone
             held in portrait whose app stores the sensor's landscape image and pose) upright
             before the networks and the boundary extraction see them (see
