@@ -1099,14 +1099,11 @@ def _resplit_segments(o: FrameObservation, poly, theta: float, options: PlanOpti
     occlusion). Segment labels are ``100 + run index``; photos without runs keep their
     per-label segments.
     """
-    xy, sigma, cam = poly
+    xy, _, cam = poly
     if len(xy) < options.min_segment_points:
         return
-    r = np.linalg.norm(xy - cam, axis=1)
-    gap = 0.2 + 0.1 * np.maximum(r[:-1], r[1:])
     segs = []
-    for k, (axis, idx) in enumerate(split_axis_runs(xy, theta, sigma=sigma, max_gap=gap,
-                                                     min_points=options.min_segment_points)):
+    for k, (axis, idx) in enumerate(_axis_runs(poly, theta, options)):
         seg = segment_from_points(o.frame.id, 100 + k, xy[idx], cam,
                                   min_points=options.min_segment_points)
         if seg is not None:
@@ -1117,6 +1114,19 @@ def _resplit_segments(o: FrameObservation, poly, theta: float, options: PlanOpti
             segs.append(seg)
     if segs:
         o.segments = segs
+
+
+def _axis_runs(poly, theta: float, options: PlanOptions) -> list[tuple[int, NDArray[np.int64]]]:
+    """A photo's boundary (:func:`_boundary_plan_points`) split into axis runs at ``theta``.
+
+    A gap between consecutive points that grows with their distance from the camera (20 cm +
+    10 %) counts as an occlusion.
+    """
+    xy, sigma, cam = poly
+    r = np.linalg.norm(xy - cam, axis=1)
+    gap = 0.2 + 0.1 * np.maximum(r[:-1], r[1:])
+    return split_axis_runs(xy, theta, sigma=sigma, max_gap=gap,
+                           min_points=options.min_segment_points)
 
 
 def _runs_angle(polys, theta: float, options: PlanOptions, rounds: int = 2) -> float:
@@ -1134,10 +1144,7 @@ def _runs_angle(polys, theta: float, options: PlanOptions, rounds: int = 2) -> f
         for fid, (xy, sigma, cam) in polys.items():
             if len(xy) < options.min_segment_points:
                 continue
-            r = np.linalg.norm(xy - cam, axis=1)
-            gap = 0.2 + 0.1 * np.maximum(r[:-1], r[1:])
-            for _, idx in split_axis_runs(xy, theta, sigma=sigma, max_gap=gap,
-                                          min_points=options.min_segment_points):
+            for _, idx in _axis_runs((xy, sigma, cam), theta, options):
                 seg = segment_from_points(fid, 0, xy[idx], cam,
                                           min_points=options.min_segment_points)
                 if seg is not None:
