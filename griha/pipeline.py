@@ -1141,10 +1141,11 @@ def _runs_angle(polys, theta: float, options: PlanOptions, rounds: int = 2) -> f
     """
     for _ in range(rounds):
         angles, weights = [], []
-        for fid, (xy, sigma, cam) in polys.items():
+        for fid, poly in polys.items():
+            xy, _, cam = poly
             if len(xy) < options.min_segment_points:
                 continue
-            for _, idx in _axis_runs((xy, sigma, cam), theta, options):
+            for _, idx in _axis_runs(poly, theta, options):
                 seg = segment_from_points(fid, 0, xy[idx], cam,
                                           min_points=options.min_segment_points)
                 if seg is not None:

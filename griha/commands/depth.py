@@ -41,6 +41,9 @@ def run(args: argparse.Namespace) -> int:
         print("griha depth: two input photos share a file name stem; outputs would clash",
               file=sys.stderr)
         return 1
+    if args.focal is not None and not args.focal > 0:
+        print(f"griha depth: --focal: expected fx / width > 0, got {args.focal}", file=sys.stderr)
+        return 1
     inputs = {p.resolve() for p in args.images}
     for p in args.images:
         for target in (args.out / f"{p.stem}.png", args.out / f"{p.stem}.preview.png"):
@@ -64,9 +67,6 @@ def run(args: argparse.Namespace) -> int:
         predictor = DepthPredictor.from_weights(args.weights, batch_size=args.batch_size)
     except ModelUnavailableError as exc:
         print(f"griha depth: {exc}", file=sys.stderr)
-        return 1
-    if args.focal is not None and not args.focal > 0:
-        print(f"griha depth: --focal: expected fx / width > 0, got {args.focal}", file=sys.stderr)
         return 1
     depths = predictor.predict(images, focal=None if args.focal is None
                                else [args.focal] * len(images))

@@ -11,6 +11,7 @@ rectangle of its four walls, in the Manhattan frame ``theta`` (see
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 from numpy.typing import NDArray
@@ -194,7 +195,7 @@ def fit_room_rectangle(
     corner_adjust: bool = False,
     wall_sd: float = 0.05,
     ray_sd: float = 0.01,
-    photo_offset: str = "mean",
+    photo_offset: Literal["mean", "outer"] = "mean",
 ) -> RoomFit:
     """Fit a rectangular room to all of its photos' wall segments together.
 
