@@ -367,6 +367,8 @@ def calibrate_floors(
     cals: dict[str, FloorCalibration] = {}
     failed: dict[str, str] = {}
     own_strong = np.zeros(len(names), bool)  # rooms that may leave the trend (last round)
+    trend_hat: NDArray[np.float64] | None = None
+    trend_var = np.nan
     for _ in range(rounds):
         rows: list[tuple[int, int, str, float, float, int]] = []  # wall, room, frame, o, a, ax
         n_walls = 0
@@ -498,6 +500,7 @@ def calibrate_floors(
             dof = max(float(base[wall].sum()) - len(set(g[wall].tolist())) - 1, 1.0)
             sigma = max(float(np.sqrt(np.sum(wts[wall] * res[wall]**2) / dof)), min_sigma)
         cov = np.linalg.inv(H)
+        trend_hat, trend_var = theta_hat[:2], float(cov[0, 0])  # rooms without walls follow it
         # a room's own evidence is judged without the per-photo terms: they refine the
         # estimate, but mimic a room-wide height error closely enough that, marginalised, a
         # room's own photos would no longer measure one (a height error moves a wall D metres
@@ -574,6 +577,19 @@ def calibrate_floors(
         if done:
             break
     for room in names:
+        if room in failed and trend and trend_hat is not None:
+            # no walls of its own to measure: the room follows the capture's trend, like a
+            # room whose own photos measure too little
+            d = {f: float(trend_hat[0] + trend_hat[1] * path.get(f, 0.0))  # type: ignore[union-attr]
+                 for f in sorted({seg.frame for seg in rooms[room]})}
+            mean = float(np.mean(list(d.values()))) if d else 0.0
+            if d and abs(mean) <= max_offset:
+                offsets.update(d)
+                cals[room] = FloorCalibration(
+                    mean, float(np.sqrt(trend_var)), np.nan, np.inf, 0, True,
+                    f"{failed[room]}; floor offset {100 * mean:+.1f} cm from the capture's "
+                    "trend")
+                continue
         if room in failed:
             cals[room] = FloorCalibration(0.0, np.nan, np.nan, np.nan, 0, False, failed[room])
         elif room not in cals:

@@ -232,3 +232,45 @@ def test_per_photo_tilt_errors_are_taken_out(tmp_path):
     assert set(errs) == {f.id for f in capture.frames_of(result.rooms[0].id)} & set(errs)
     assert errs and all(max(map(abs, e["tilt_deg"])) < 2.0 for e in errs.values())
     assert on.area_mape < 0.6 * off.area_mape, (off.area_mape, on.area_mape)  # 4.06 -> 1.70
+
+
+def _drifted_room(prefix, delta):
+    """The hand-worked room above (walls y = 3, y = -1, x = +-2; photos at y = 0 and 1 with
+    true heights 1.5 and 1.2) with its cameras ``delta`` metres too high."""
+    heights, segs = {}, []
+    for fid, cy, h_true in ((prefix + "a", 0.0, 1.5), (prefix + "b", 1.0, 1.2)):
+        heights[fid] = h_true + delta
+        k = heights[fid] / h_true
+        segs += [_wall(fid, cy + (3.0 - cy) * k, [0.0, cy]), _wall(fid, cy - (1.0 + cy) * k,
+                                                                   [0.0, cy])]
+        segs[-1].label = 4
+        for x, lab in ((2.0, 5), (-2.0, 6)):
+            pts = np.stack([np.full(20, x * k), np.linspace(-0.8, 2.8, 20)], 1)
+            segs.append(segment_from_points(fid, lab, pts, np.array([0.0, cy])))
+    return segs, heights
+
+
+def test_a_room_without_walls_to_measure_follows_the_capture_trend():
+    """Drift +2 cm per metre of path: rooms r1 (path 2 m) and r2 (4 m) measure +4 and +8 cm;
+    r3 (6 m) shows one wall only, so its own floor cannot be measured: it takes the trend's
+    value there, not floor_y's 0. Hand-worked MAP trend (cm; priors a ~ N(0, 3), rate b ~
+    N(0, 1) per m, room departures ~ N(0, 1), the two rooms fitted exactly): minimising
+    a^2/9 + b^2 + (4 - a - 2b)^2 + (8 - a - 4b)^2 gives 19a/9 + 6b = 12, 6a + 21b = 40, so
+    b = 1.49, a = 1.44 and a + 6b = 10.4 cm at r3."""
+    rooms, heights, path = {}, {}, {}
+    for room, s in (("r1", 2.0), ("r2", 4.0)):
+        rooms[room], h = _drifted_room(room, 0.02 * s)
+        heights.update(h)
+        path.update({f: s for f in h})
+    rooms["r3"] = [_wall("r3a", 2.0, [0.0, 0.0])]
+    heights["r3a"], path["r3a"] = 1.5, 6.0
+    offsets, cals = calibrate_floors(rooms, heights, 0.0, path=path)
+    assert cals["r1"].offset == pytest.approx(0.04, abs=0.005)
+    assert cals["r2"].offset == pytest.approx(0.08, abs=0.005)
+    r3 = cals["r3"]
+    assert r3.applied and r3.offset == pytest.approx(0.104, abs=0.006)
+    assert offsets["r3a"] == r3.offset and "trend" in r3.warning
+    assert "floor calibration skipped" in r3.warning
+    # without a path there is no trend: the room keeps floor_y
+    _, cals = calibrate_floors(rooms, heights, 0.0)
+    assert not cals["r3"].applied and cals["r3"].offset == 0.0
