@@ -2,6 +2,7 @@
 
     python eval/bench.py                      # CPU, a 5-room office floor (25 photos)
     python eval/bench.py --device cuda        # the same on a GPU when one is lent
+    python eval/bench.py --variant phone --out results/bench_phone   # 12 MP photos
 
 Writes ``results/bench.csv`` and ``results/bench.md`` (with commit and settings). Peak memory
 is the process's maximum resident set size (``ru_maxrss``), so it covers everything loaded.
@@ -62,6 +63,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--batch", type=int, default=8)
     ap.add_argument("--threads", type=int, default=0, help="torch threads (0: torch default)")
     ap.add_argument("--cache-dir", type=Path, default=REPO / "data" / "generated" / "bench")
+    ap.add_argument("--variant", default=None,
+                    help="benchmark a contract-format variant of the floor instead "
+                         "(griha.io.variants, e.g. phone: 12 MP photos)")
     ap.add_argument("--out", type=Path, default=REPO / "results")
     args = ap.parse_args(argv)
 
@@ -78,6 +82,13 @@ def main(argv: list[str] | None = None) -> int:
     seed = five_room_seed(args.preset, args.seed, args.rooms)
     root = bench_capture(args.cache_dir, args.preset, seed, device=None, pose_noise=True,
                          clutter=None, width=640, height=480)
+    if args.variant:
+        from griha.io.variants import write_variant
+
+        var_root = root.parent / f"{root.name}_{args.variant}"
+        if not (var_root / "capture.json").is_file():
+            write_variant(root, var_root, args.variant)
+        root = var_root
     capture = read_capture(root)
     images = [capture.load_image(f) for f in capture.frames]
     rows = []
@@ -113,6 +124,8 @@ def main(argv: list[str] | None = None) -> int:
     meta = {"commit": git_commit(), "device": args.device, "threads": torch.get_num_threads(),
             "preset": args.preset, "seed": seed, "rooms": len(capture.rooms),
             "photos": len(capture.frames), "batch": args.batch, "peak_rss_mb": peak_mb,
+            "variant": args.variant,
+            "photo_size": [capture.intrinsics.width, capture.intrinsics.height],
             "torch": torch.__version__, "python": sys.version.split()[0]}
     args.out.mkdir(parents=True, exist_ok=True)
     suffix = "" if args.device == "cpu" else f"_{args.device}"

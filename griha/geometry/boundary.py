@@ -92,15 +92,13 @@ def floor_boundary_edges(
     if adjacency not in ("vertical", "4"):
         raise ValueError(f"adjacency must be 'vertical' or '4', got {adjacency!r}")
     out: dict[int, list[tuple[NDArray[np.int64], NDArray[np.float64]]]] = {}
-    H, W = lab.shape
-    vv, uu = np.mgrid[0:H, 0:W]
     for floor, neighbour, (du, dv), (sv, su) in _pairs(lab, adjacency):
         hit = floor & (neighbour >= FIRST_WALL)
-        if not hit.any():
+        rows, cols = np.nonzero(hit)  # row-major, in the slices' frame
+        if len(rows) == 0:
             continue
-        u = uu[sv, su][hit]
-        v = vv[sv, su][hit]
-        floor_uv = np.stack([u, v], axis=-1).astype(np.int64)
+        floor_uv = np.stack([cols + (su.start or 0), rows + (sv.start or 0)],
+                            axis=-1).astype(np.int64)
         edge_uv = floor_uv + 0.5 * np.array([du, dv])
         wl = neighbour[hit]
         for label in np.unique(wl):

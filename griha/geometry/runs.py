@@ -62,7 +62,12 @@ def region_top_edge(
     lab = check_layout(labels)
     hit = (lab[1:, :] == region) & (lab[:-1, :] >= FIRST_WALL)
     has = hit.any(axis=0)
-    v = np.argmax(hit, axis=0) + 1  # first (topmost) boundary pixel per column
+    # first (topmost) boundary pixel per column: a min down the rows (row-major, vectorised
+    # across the columns) instead of argmax along axis 0, which is slow on megapixel maps
+    if hit.shape[0] == 0:  # a single row has no edge inside it
+        return np.zeros((0, 2), np.float64)
+    rows = np.arange(hit.shape[0], dtype=np.min_scalar_type(hit.shape[0]))[:, None]
+    v = np.where(hit, rows, rows.dtype.type(hit.shape[0])).min(axis=0).astype(np.int64) + 1
     u = np.arange(lab.shape[1])
     keep = has & (u >= border) & (u < lab.shape[1] - border)
     return np.stack([u[keep], v[keep] - 0.5], axis=-1).astype(np.float64)

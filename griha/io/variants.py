@@ -12,6 +12,8 @@ costs:
   field of view);
 - ``wide``: an upright 16:9 photo (the centre of the height kept);
 - ``double``: twice the resolution (bicubic), intrinsics scaled;
+- ``phone``: a phone camera's resolution, about 4000 px wide (the integer factor nearest
+  ``4000 / width``, at least 1; bicubic), intrinsics scaled: 12 MP photos of 320 x 240 ones;
 - ``no_floor_y``: ``floor_y`` unknown (no ARCore plane);
 - ``frame_intrinsics``: the intrinsics written per frame instead of once.
 
@@ -49,7 +51,7 @@ from griha.io.upright import turn_frame
 
 __all__ = ["VARIANTS", "write_variant"]
 
-VARIANTS = ("sideways", "portrait", "wide", "double", "no_floor_y", "frame_intrinsics")
+VARIANTS = ("sideways", "portrait", "wide", "double", "phone", "no_floor_y", "frame_intrinsics")
 
 Raster = Callable[[NDArray, bool], NDArray]  # (array, is_label_or_depth) -> array
 
@@ -119,6 +121,8 @@ def write_variant(src: str | Path, dst: str | Path, variant: str) -> Path:
             K2, raster, box = _crop(K, K.width, min(K.height, int(round(K.width * 9 / 16))))
         elif variant == "double":
             K2, raster, box = _scale(K, 2)
+        elif variant == "phone":
+            K2, raster, box = _scale(K, max(1, round(4000 / K.width)))
         else:
             K2, raster, box = K, (lambda a, nearest: a), (lambda b: tuple(b))
         _write_rasters(cap, f, dst, raster)

@@ -64,10 +64,10 @@ class FittedLayout:
         mh, mw = self.map_size
         h, w = size or self.map_size
         # Output pixel centres in the maps' pixel coordinates.
-        v = (np.arange(h) + 0.5) * (mh / h) - 0.5
-        u = (np.arange(w) + 0.5) * (mw / w) - 0.5
-        vv, uu = np.meshgrid(v, u, indexing="ij")
-        wall = np.zeros((h, w), np.int64)
+        # (H, 1) and (1, W), broadcast: a photo's full size is megapixels
+        vv = ((np.arange(h) + 0.5) * (mh / h) - 0.5)[:, None]
+        uu = ((np.arange(w) + 0.5) * (mw / w) - 0.5)[None, :]
+        wall = np.zeros((h, w), np.uint8)
         for a, b in self.wall_lines:
             wall += uu > a * vv + b
         out = (FIRST_WALL + wall).astype(np.uint8)

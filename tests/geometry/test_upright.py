@@ -131,7 +131,8 @@ def fixture_capture(tmp_path_factory):
                                  width=160, height=120, focal=131.25)
 
 
-@pytest.mark.parametrize("variant", VARIANTS)
+@pytest.mark.parametrize("variant", [pytest.param(v, marks=pytest.mark.slow) if v == "phone"
+                                     else v for v in VARIANTS])  # phone: 12 MP photos, slow
 def test_variants_are_valid_and_see_the_world_where_the_source_does(fixture_capture, tmp_path,
                                                                       variant):
     out = write_variant(fixture_capture, tmp_path / variant, variant)
@@ -147,7 +148,7 @@ def test_variants_are_valid_and_see_the_world_where_the_source_does(fixture_capt
                                                              f.intrinsics.K)), f.pose.t, f.pose.q)
     uv = np.round(_pixel(world[0], g.intrinsics.K, g.pose.t, g.pose.q)).astype(int)
     expect = {"sideways": (120 - 1 - 70, 40), "portrait": (40 - 35, 70), "wide": (40, 70 - 15),
-              "double": None}.get(variant, (40, 70))
+              "double": None, "phone": None}.get(variant, (40, 70))
     if expect is not None:
         assert tuple(uv) == expect
         assert lab2[uv[1], uv[0]] == lab[70, 40]
