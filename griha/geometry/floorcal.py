@@ -28,7 +28,9 @@ scale ``prior_room`` (drift that is not linear in the path; a room far off the t
 a jump of the tracking, is let go). Within each room, the photos' horizontal positions may
 also slide with the path walked (one rate per room and axis, prior ``prior_slide``), which
 would otherwise read as a height error. A room whose own photos give little evidence follows
-the capture's trend; a capture with little evidence at all keeps ``floor_y`` (``delta = 0``).
+the capture's trend, and so does a room whose walls cannot be grouped into four sides (its
+own photos give no rows at all); a capture with little evidence at all keeps ``floor_y``
+(``delta = 0``).
 With one room (or ``path`` None) the model is one offset per room. After each solve, the walls
 are regrouped with the corrected heights (:func:`~griha.geometry.walls.fit_room_rectangle`) and
 solved again.
@@ -367,8 +369,8 @@ def calibrate_floors(
     cals: dict[str, FloorCalibration] = {}
     failed: dict[str, str] = {}
     own_strong = np.zeros(len(names), bool)  # rooms that may leave the trend (last round)
-    trend_hat: NDArray[np.float64] | None = None
-    trend_var = np.nan
+    trend_hat: NDArray[np.float64] | None = None  # (a, b) of the last solve, and their
+    trend_cov = np.full((2, 2), np.nan)  # covariance: rooms without walls follow the trend
     for _ in range(rounds):
         rows: list[tuple[int, int, str, float, float, int]] = []  # wall, room, frame, o, a, ax
         n_walls = 0
@@ -500,7 +502,7 @@ def calibrate_floors(
             dof = max(float(base[wall].sum()) - len(set(g[wall].tolist())) - 1, 1.0)
             sigma = max(float(np.sqrt(np.sum(wts[wall] * res[wall]**2) / dof)), min_sigma)
         cov = np.linalg.inv(H)
-        trend_hat, trend_var = theta_hat[:2], float(cov[0, 0])  # rooms without walls follow it
+        trend_hat, trend_cov = theta_hat[:2], cov[:2, :2]
         # a room's own evidence is judged without the per-photo terms: they refine the
         # estimate, but mimic a room-wide height error closely enough that, marginalised, a
         # room's own photos would no longer measure one (a height error moves a wall D metres
@@ -580,13 +582,16 @@ def calibrate_floors(
         if room in failed and trend and trend_hat is not None:
             # no walls of its own to measure: the room follows the capture's trend, like a
             # room whose own photos measure too little
-            d = {f: float(trend_hat[0] + trend_hat[1] * path.get(f, 0.0))  # type: ignore[union-attr]
-                 for f in sorted({seg.frame for seg in rooms[room]})}
+            fids = sorted({seg.frame for seg in rooms[room]})
+            sp = np.array([path.get(f, 0.0) for f in fids])  # type: ignore[union-attr]
+            d = {f: float(trend_hat[0] + trend_hat[1] * sf) for f, sf in zip(fids, sp,
+                                                                             strict=True)}
             mean = float(np.mean(list(d.values()))) if d else 0.0
             if d and abs(mean) <= max_offset:
                 offsets.update(d)
+                c = np.array([1.0, float(sp.mean())])
                 cals[room] = FloorCalibration(
-                    mean, float(np.sqrt(trend_var)), np.nan, np.inf, 0, True,
+                    mean, float(np.sqrt(c @ trend_cov @ c)), np.nan, np.inf, 0, True,
                     f"{failed[room]}; floor offset {100 * mean:+.1f} cm from the capture's "
                     "trend")
                 continue

@@ -62,10 +62,10 @@ def region_top_edge(
     lab = check_layout(labels)
     hit = (lab[1:, :] == region) & (lab[:-1, :] >= FIRST_WALL)
     has = hit.any(axis=0)
-    # first (topmost) boundary pixel per column: a min down the rows (row-major, vectorised
-    # across the columns) instead of argmax along axis 0, which is slow on megapixel maps
     if hit.shape[0] == 0:  # a single row has no edge inside it
         return np.zeros((0, 2), np.float64)
+    # first (topmost) boundary pixel per column: a min down the rows (row-major, vectorised
+    # across the columns) instead of argmax along axis 0, which is slow on megapixel maps
     rows = np.arange(hit.shape[0], dtype=np.min_scalar_type(hit.shape[0]))[:, None]
     v = np.where(hit, rows, rows.dtype.type(hit.shape[0])).min(axis=0).astype(np.int64) + 1
     u = np.arange(lab.shape[1])
