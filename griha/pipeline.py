@@ -720,6 +720,10 @@ def load_inputs(
     if needs_depth(method, capture.floor_y, opts.floor):
         depth_frames = [f for f in frames if f.id in layouts]
         if depth == "oracle":
+            if method == "floorplane" and any(f.depth is not None for f in depth_frames):
+                # depth only measures the floor here: frames without a depth file (optional
+                # per frame) are left out; the paper's back-projection needs every one
+                depth_frames = [f for f in depth_frames if f.depth is not None]
             depths = {f.id: capture.load_depth(f) for f in depth_frames}
         else:
             predictor = _predictor("depth", weights.get("depth"))

@@ -302,7 +302,7 @@ def plan_one(capture_dir: Path, out_dir: Path, method: str, depth: str, layout: 
     from griha.pipeline import PipelineError, make_plan
 
     try:
-        capture = read_capture(capture_dir)
+        capture = read_capture(capture_dir, check_ground_truth=False)  # only scores need it
         result = make_plan(capture, method=method, depth=depth, layout=layout, doors=doors,
                            options=options, weights=weights)
         rep = write_outputs(result, capture, out_dir, dump=dump)

@@ -210,10 +210,16 @@ class Capture:
 
     def load_image(self, frame: Frame) -> NDArray[np.uint8]:
         """(H, W, 3) RGB uint8 image of ``frame``."""
-        from PIL import Image
+        from PIL import Image, UnidentifiedImageError
 
-        with Image.open(self.path(frame.image)) as im:
-            return np.asarray(im.convert("RGB"))
+        path = self.path(frame.image)
+        try:
+            with Image.open(path) as im:
+                return np.asarray(im.convert("RGB"))
+        except (UnidentifiedImageError, OSError) as exc:  # a truncated or corrupt body
+            i = self.frames.index(frame) if frame in self.frames else "?"
+            raise CaptureError(f"{self.root / CAPTURE_FILE}: frames[{i}].image: {path} cannot be "
+                               f"decoded as an image ({exc})") from None
 
     def load_depth(self, frame: Frame) -> NDArray[np.float32]:
         """(H, W) Z depth of ``frame`` in metres, 0 where unknown.
@@ -300,11 +306,41 @@ def write_depth_png(path: str | Path, depth_m: NDArray[np.floating]) -> None:
         raise OSError(f"{path}: could not write depth PNG")
 
 
-def read_layout_png(path: str | Path) -> NDArray[np.uint8]:
-    """Read a contract layout label map: (H, W) uint8 (0 unknown, 1 floor, 2 ceiling, 3.. walls)."""
+def _palette_indices(path: str | Path) -> NDArray[np.uint8] | None:
+    """The indices of an 8-bit palette ("P" mode) PNG, or None for any other file.
+
+    Segmentation tools often write label maps as indexed PNGs; OpenCV expands their palette
+    to colours, while the labels are the indices.
+    """
+    from PIL import Image, UnidentifiedImageError
+
+    try:
+        with Image.open(path) as im:
+            if im.format == "PNG" and im.mode == "P":
+                return np.asarray(im, dtype=np.uint8)
+    except (UnidentifiedImageError, OSError):
+        pass
+    return None
+
+
+def _read_label_raster(path: str | Path) -> NDArray | None:
+    """A label PNG as stored (palette PNGs as their indices); None when unreadable."""
     import cv2
 
     arr = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+    if arr is not None and arr.ndim == 3:
+        idx = _palette_indices(path)
+        if idx is not None:
+            return idx
+    return arr
+
+
+def read_layout_png(path: str | Path) -> NDArray[np.uint8]:
+    """Read a contract layout label map: (H, W) uint8 (0 unknown, 1 floor, 2 ceiling, 3.. walls).
+
+    An 8-bit palette PNG gives its indices as the labels.
+    """
+    arr = _read_label_raster(path)
     if arr is None:
         raise CaptureError(f"{path}: cannot be read as a PNG image")
     if arr.dtype != np.uint8 or arr.ndim != 2:
@@ -422,7 +458,8 @@ def _check_raster(
 ) -> None:
     import cv2
 
-    arr = cv2.imread(str(full), cv2.IMREAD_UNCHANGED)
+    arr = (_read_label_raster(full) if dtype is np.uint8
+           else cv2.imread(str(full), cv2.IMREAD_UNCHANGED))
     if arr is None:
         errors.add(path, f"{full.name} cannot be read as a PNG image")
         return
@@ -528,6 +565,8 @@ def _parse(data: Any, root: Path, errors: ErrorCollector, check_files: bool) -> 
         files: dict[str, str | None] = {}
         for key in ("image", "depth", "layout"):
             if raw.get(key) is None:
+                if key == "image" and "image" in raw:  # required: null is no image
+                    errors.add(f"{p}.image", "expected a relative path to the photo, got null")
                 files[key] = None
                 continue
             full = _relative_file(errors, f"{p}.{key}", raw[key], root) if check_files else None
@@ -597,6 +636,9 @@ def _load_json(path: Path, errors: ErrorCollector) -> Any:
     except OSError as exc:
         errors.add("", f"cannot be read ({exc})")
         return None
+    except UnicodeDecodeError as exc:
+        errors.add("", f"expected UTF-8 JSON, but byte {exc.start} is not UTF-8 ({exc.reason})")
+        return None
     try:
         return json.loads(text)
     except json.JSONDecodeError as exc:
@@ -619,13 +661,17 @@ def validate_capture(capture_dir: str | Path, *, check_files: bool = True) -> li
     return []
 
 
-def read_capture(capture_dir: str | Path, *, check_files: bool = True) -> Capture:
+def read_capture(capture_dir: str | Path, *, check_files: bool = True,
+                 check_ground_truth: bool = True) -> Capture:
     """Read and validate a capture folder.
 
     Args:
         capture_dir: the capture folder (holding ``capture.json``) or the JSON file itself.
         check_files: also check that images, depth and layout files exist with the right size
             and type, and validate ``ground_truth.json`` when present.
+        check_ground_truth: with ``check_files``, a bad ``ground_truth.json`` is one of the
+            problems raised; False: it is read (and may raise ``PlanError``) only when
+            :attr:`Capture.ground_truth` is asked for (planning needs no ground truth).
 
     Returns:
         The capture, with normalised quaternions.
@@ -647,7 +693,7 @@ def read_capture(capture_dir: str | Path, *, check_files: bool = True) -> Captur
     if not errors:
         capture = _parse(data, path, errors, check_files)
     ground_truth = None
-    if check_files and (path / GROUND_TRUTH_FILE).is_file():
+    if check_files and check_ground_truth and (path / GROUND_TRUTH_FILE).is_file():
         from griha.io.plan import PlanError, read_plan
 
         try:

@@ -108,7 +108,7 @@ def _polygon(errors: ErrorCollector, path: str, value: Any) -> NDArray[np.float6
     if not ok:
         return None
     poly = np.asarray(value, dtype=np.float64)
-    if np.allclose(poly[0], poly[-1]):
+    if np.allclose(poly[0], poly[-1], rtol=0.0, atol=1e-9):  # metres, at any distance
         errors.add(path, "expected no repeated last point (the polygon is closed implicitly)")
         return None
     area = signed_area(poly)
@@ -241,6 +241,9 @@ def read_plan(path: str | Path) -> Plan:
         raise PlanError(f"{path}: file not found") from None
     except OSError as exc:
         raise PlanError(f"{path}: cannot be read ({exc})") from None
+    except UnicodeDecodeError as exc:
+        raise PlanError(f"{path}: expected UTF-8 JSON, but byte {exc.start} is not UTF-8 "
+                        f"({exc.reason})") from None
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:

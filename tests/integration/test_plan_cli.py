@@ -123,3 +123,32 @@ def test_a_missing_weights_file_is_named(synth_capture, tmp_path, capsys):
                  "--depth", "oracle", "--doors", "none", "--layout-weights", str(missing)]) == 1
     err = capsys.readouterr().err
     assert "no layout model available" in err and str(missing) in err
+
+
+def test_a_bad_ground_truth_does_not_stop_the_plan(tmp_path, capsys):
+    """Planning needs no ground truth: a broken ground_truth.json is reported and ignored."""
+    root = write_fixture_capture(tmp_path / "cap", square_room(), width=160, height=120,
+                                 focal=131.25)
+    (root / "ground_truth.json").write_text(json.dumps({"format": "griha-plan"}))
+    assert main(["validate", str(root)]) == 1  # validation still reports it
+    out = tmp_path / "out"
+    assert main(["plan", str(root), "--out", str(out), *ORACLE]) == 0
+    rep = json.loads((out / "report.json").read_text())
+    assert any("ground truth ignored" in w and "version" in w for w in rep["warnings"])
+    assert not rep.get("score")  # nothing to score against
+
+
+def test_unknown_floor_y_with_a_door_photo_without_depth(tmp_path):
+    """Depth is optional per frame: without floor_y, the floor comes from the frames that
+    have depth; a door photo with a layout but no depth file is not an error."""
+    root = write_fixture_capture(tmp_path / "cap", square_room(), width=160, height=120,
+                                 focal=131.25, known_floor=False)
+    data = json.loads((root / "capture.json").read_text())
+    door = next(f for f in data["frames"] if f["kind"] == "door")
+    assert door.get("layout")
+    (root / door.pop("depth")).unlink()
+    (root / "capture.json").write_text(json.dumps(data))
+    out = tmp_path / "out"
+    assert main(["plan", str(root), "--out", str(out), *ORACLE]) == 0
+    rep = json.loads((out / "report.json").read_text())
+    assert rep["score"]["area_mape"] < 1.0

@@ -179,3 +179,38 @@ def test_depth_png_round_trip(tmp_path):
     write_depth_png(tmp_path / "d.png", depth)
     back = read_depth_png(tmp_path / "d.png")
     np.testing.assert_allclose(back, [[0.0, 1.2345], [0.0, 65.535]], atol=6e-4)
+
+
+def test_image_null_is_a_missing_required_file(broken_capture):
+    problems = _problems(broken_capture(lambda d, r: d["frames"][0].__setitem__("image", None)))
+    assert any("frames[0].image: expected a relative path to the photo, got null" in p
+               for p in problems), problems
+
+
+def test_non_utf8_json_names_the_file(tmp_path):
+    (tmp_path / "capture.json").write_bytes('{"format": "caf\xe9"}'.encode("latin-1"))
+    with pytest.raises(CaptureError,
+                       match=r"capture\.json: expected UTF-8 JSON, but byte 15 is not UTF-8"):
+        read_capture(tmp_path)
+
+
+def test_a_truncated_photo_fails_when_decoded_naming_frame_and_file(capture_dir):
+    cap = read_capture(capture_dir)
+    f = cap.frames[2]
+    path = capture_dir / f.image
+    data = path.read_bytes()
+    path.write_bytes(data[:data.index(b"IDAT") + 8])  # the header (size) survives, the pixels not
+    with pytest.raises(CaptureError, match=r"frames\[2\]\.image: .*f0002.png cannot be decoded"):
+        read_capture(capture_dir).load_image(f)
+
+
+def test_palette_png_layouts_are_read_as_their_indices(capture_dir):
+    """Segmentation tools write label maps as indexed PNGs: the labels are the indices."""
+    cap = read_capture(capture_dir)
+    f = cap.frames[1]
+    labels = cap.load_layout(f)
+    im = Image.fromarray(labels, mode="P")
+    im.putpalette([c for k in range(256) for c in ((k * 37) % 256, (k * 91) % 256, k)])
+    im.save(capture_dir / f.layout)
+    back = read_capture(capture_dir)  # validation accepts it
+    np.testing.assert_array_equal(back.load_layout(back.frames[1]), labels)

@@ -93,3 +93,21 @@ def test_write_refuses_overwrite(tmp_path):
     write_plan(plan, tmp_path / "p.json")
     with pytest.raises(FileExistsError):
         write_plan(plan, tmp_path / "p.json", overwrite=False)
+
+
+def test_non_utf8_plan_names_the_file(tmp_path):
+    path = tmp_path / "plan.json"
+    path.write_bytes('{"format": "caf\xe9"}'.encode("latin-1"))
+    with pytest.raises(PlanError, match=r"plan\.json: expected UTF-8 JSON"):
+        read_plan(path)
+
+
+def test_a_closing_point_is_judged_in_metres_far_from_the_origin():
+    """1 mm between the first and last point at 1 km is a real edge, not a repeated point."""
+    far = [[1000.0, 1000.0], [1004.0, 1000.0], [1004.0, 1003.0], [1000.0, 1000.001]]
+    plan = plan_from_dict({"format": "griha-plan", "version": 1, "units": "m",
+                           "rooms": [{"id": "a", "polygon": far}]})
+    assert len(plan.rooms[0].polygon) == 4
+    with pytest.raises(PlanError, match="expected no repeated last point"):
+        plan_from_dict({"format": "griha-plan", "version": 1, "units": "m",
+                        "rooms": [{"id": "a", "polygon": far[:3] + [far[0]]}]})
