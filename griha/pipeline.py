@@ -32,6 +32,7 @@ from numpy.typing import NDArray
 from griha.geometry.boundary import (
     FIRST_WALL,
     FLOOR,
+    close_unknown_gaps,
     floor_boundary_edges,
     floor_boundary_pixels,
     wall_wall_edges,
@@ -705,7 +706,10 @@ def load_inputs(
         for f in layout_frames:
             if f.kind == "door" and f.layout is None:
                 continue  # door photos are optional support for walls
-            layouts[f.id] = capture.load_layout(f)
+            lab = capture.load_layout(f)
+            # a thin unlabelled line where two regions meet (annotation tools) would hide
+            # every boundary: closed up to 2 % of the photo's height
+            layouts[f.id] = close_unknown_gaps(lab, max(2, round(0.02 * lab.shape[0])))
     else:
         predictor = _predictor("layout", weights.get("layout"))
         preds = predictor.predict(image_batch(layout_frames))

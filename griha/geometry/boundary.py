@@ -21,6 +21,7 @@ __all__ = [
     "wall_side_boundary_pixels",
     "wall_wall_edges",
     "check_layout",
+    "close_unknown_gaps",
 ]
 
 FLOOR = 1
@@ -40,6 +41,54 @@ def check_layout(labels: NDArray[np.integer], name: str = "layout") -> NDArray[n
             raise ValueError(f"{name}: layout labels must lie in 0..255")
         arr = arr.astype(np.uint8)
     return arr
+
+
+def _close_gaps_along_rows(lab: NDArray[np.uint8], max_gap: int) -> NDArray[np.uint8]:
+    """:func:`close_unknown_gaps` down each column of ``lab`` (a new array)."""
+    H = lab.shape[0]
+    rows = np.arange(H)[:, None]
+    known = lab != 0
+    # per pixel, the nearest labelled row above (-1: none) and below (H: none)
+    above = np.maximum.accumulate(np.where(known, rows, -1), axis=0)
+    below = np.minimum.accumulate(np.where(known, rows, H)[::-1], axis=0)[::-1]
+    gap = below - above - 1
+    fill = ~known & (above >= 0) & (below < H) & (gap <= max_gap)
+    cols = np.broadcast_to(np.arange(lab.shape[1]), lab.shape)
+    upper = rows - above <= gap // 2  # the upper half takes the label above, the rest below
+    src = np.where(upper, above, below)
+    out = lab.copy()
+    out[fill] = lab[src[fill], cols[fill]]
+    return out
+
+
+def close_unknown_gaps(labels: NDArray[np.integer], max_gap: int) -> NDArray[np.uint8]:
+    """Close thin bands of unknown (``0``) pixels between labelled regions of a layout map.
+
+    Annotation and rendering tools may leave an unlabelled line of a pixel or two where two
+    regions meet; the boundaries of this package need the regions to touch (a floor pixel
+    directly below a wall pixel). Each run of unknown pixels down a column with labels on
+    both ends and at most ``max_gap`` pixels long is split at its middle (upper half: the
+    label above; lower half: the label below), then the same along each row; wider unknown
+    areas (clutter, image borders) stay unknown, and a map without unknown pixels is
+    returned unchanged.
+
+    Args:
+        labels: (H, W) contract label map.
+        max_gap: pixels, the longest run closed.
+
+    Returns:
+        (H, W) uint8, a new array.
+
+    >>> close_unknown_gaps(np.array([[3], [0], [0], [1]], np.uint8), 2).ravel().tolist()
+    [3, 3, 1, 1]
+    >>> close_unknown_gaps(np.array([[3], [0], [0], [0], [1]], np.uint8), 2).ravel().tolist()
+    [3, 0, 0, 0, 1]
+    """
+    lab = check_layout(labels)
+    if max_gap < 1 or lab.size == 0 or lab.all():
+        return lab.copy()
+    out = _close_gaps_along_rows(lab, max_gap)
+    return np.ascontiguousarray(_close_gaps_along_rows(out.T, max_gap).T)
 
 
 def wall_labels(labels: NDArray[np.integer]) -> list[int]:
