@@ -861,6 +861,10 @@ def observe_frames(
         if method == "floorplane":
             floor_y = inputs.room_floor_y[f.room] + (floor_offsets or {}).get(f.id, 0.0)
             o.height = float(t[1] - floor_y)
+            if o.height <= 0:
+                o.warnings.append(
+                    f"{f.id}: camera at y = {t[1]:.2f} m is not above the floor (floor_y "
+                    f"{floor_y:.2f} m in capture.json, y up): no ray of it meets the floor")
             parts = []
             for label, uv in floor_boundary_pixels(lab, "vertical").items():
                 xy, ok = intersect_floor(uv, K, t, q, floor_y)
@@ -1519,6 +1523,13 @@ def make_plan(
         missing = sorted({f.id for f in capture.frames if f.kind == "corner"} - set(inputs.layouts))
         if missing:
             raise PipelineError(f"inputs: no layout for frame(s) {', '.join(missing[:5])}")
+    if method == "floorplane" and inputs.floor_y_source == "capture" and all(
+            f.pose.t[1] <= inputs.room_floor_y.get(f.room, inputs.floor_y) for f in capture.frames):
+        ys = [f.pose.t[1] for f in capture.frames]
+        raise PipelineError(
+            f"{capture.root / 'capture.json'}: floor_y: {inputs.floor_y:.3f} m is not below any "
+            f"camera (cameras at y = {min(ys):.3f} .. {max(ys):.3f} m); ARCore's y axis points "
+            "up, so the floor plane lies below the cameras")
     t_geo, cpu_geo = time.perf_counter(), time.process_time()
     from threadpoolctl import threadpool_limits
 

@@ -152,3 +152,15 @@ def test_unknown_floor_y_with_a_door_photo_without_depth(tmp_path):
     assert main(["plan", str(root), "--out", str(out), *ORACLE]) == 0
     rep = json.loads((out / "report.json").read_text())
     assert rep["score"]["area_mape"] < 1.0
+
+
+def test_floor_y_above_the_cameras_is_named(tmp_path, capsys):
+    root = write_fixture_capture(tmp_path / "cap", square_room(), width=160, height=120,
+                                 focal=131.25)
+    data = json.loads((root / "capture.json").read_text())
+    data["floor_y"] = max(f["pose"]["translation"][1] for f in data["frames"]) + 1.0
+    (root / "capture.json").write_text(json.dumps(data))
+    assert main(["plan", str(root), "--out", str(tmp_path / "out"), *ORACLE]) == 1
+    err = capsys.readouterr()
+    assert "capture.json: floor_y:" in err.out + err.err
+    assert "is not below any camera" in err.out + err.err
