@@ -453,6 +453,7 @@ class Inputs:
             later steps need not decode them again.
         stage1_key: what produced them (:func:`stage1_key`), which :func:`make_plan` checks
             before reusing them; None for inputs made by :func:`load_inputs` directly.
+        warnings: what stage 1 found wrong with the photos (:func:`check_exposure`).
     """
 
     layouts: dict[str, NDArray[np.uint8]]
@@ -465,6 +466,7 @@ class Inputs:
     room_floor_y: dict[str, float] = field(default_factory=dict)
     images: dict[str, NDArray[np.uint8]] = field(default_factory=dict)
     stage1_key: tuple | None = None
+    warnings: list[str] = field(default_factory=list)
 
 
 def stage1_key(method: str, depth: str, layout: str, doors: str, opts: PlanOptions,
@@ -659,6 +661,44 @@ def _predictor(kind: str, path: str | Path | None = None):
         ) from None
 
 
+def check_exposure(image: NDArray[np.uint8], *, blank: float = 6.0,
+                   low: float = 40.0) -> tuple[NDArray[np.uint8] | None, float]:
+    """A photo as the networks should see it, judged by its grey levels' spread.
+
+    The spread is the 1st to 99th percentile of the pixels' mean over the channels. Below
+    ``blank`` levels the photo shows nothing (a lens cap, a black frame): None, so that no
+    network invents a room in it. Below ``low`` (a very dark or washed-out photo) it is
+    stretched linearly so that those percentiles become 0 and 255; the networks, trained on
+    ordinary exposures, otherwise see no edges. Above, it is returned as it is (every photo
+    of the synthetic world: their spread is 64 levels at least).
+
+    Args:
+        image: (H, W, 3) uint8 RGB.
+        blank: grey levels.
+        low: grey levels.
+
+    Returns:
+        ``(image or None, spread)``.
+
+    >>> dark = (np.arange(100, dtype=np.uint8).reshape(10, 10, 1) // 10).repeat(3, 2)
+    >>> out, spread = check_exposure(dark)
+    >>> round(spread, 1), int(out.min()), int(out.max())
+    (8.0, 0, 255)
+    >>> check_exposure(np.full((4, 4, 3), 9, np.uint8))[0] is None
+    True
+    """
+    step = max(1, int(np.sqrt(image.shape[0] * image.shape[1] / 250_000)))  # ~250k pixels
+    grey = image[::step, ::step].mean(axis=2)
+    p1, p99 = (float(v) for v in np.percentile(grey, [1, 99]))
+    spread = p99 - p1
+    if spread < blank:
+        return None, spread
+    if spread < low:
+        out = (image.astype(np.float32) - p1) * (255.0 / spread)
+        return np.clip(np.rint(out), 0, 255).astype(np.uint8), spread
+    return image, spread
+
+
 def load_inputs(
     capture: Capture,
     *,
@@ -693,11 +733,22 @@ def load_inputs(
     layout_frames = [f for f in frames if f.kind == "corner" or opts.use_door_photos
                      or method == "paper"]
     images: dict[str, NDArray[np.uint8]] = {}
+    blank: set[str] = set()  # photos that show nothing (check_exposure)
+    notes: list[str] = []
 
     def image_batch(fs: list[Frame]) -> list[NDArray[np.uint8]]:
         for f in fs:
             if f.id not in images:
-                images[f.id] = capture.load_image(f)
+                img = capture.load_image(f)
+                seen, spread = check_exposure(img)
+                if seen is None:
+                    blank.add(f.id)
+                    notes.append(f"{f.id}: the photo is blank (grey levels within "
+                                 f"{spread:.0f}); not shown to the networks, skipped")
+                elif seen is not img:
+                    notes.append(f"{f.id}: very low contrast (grey levels within "
+                                 f"{spread:.0f}); stretched before the networks")
+                images[f.id] = img if seen is None else seen
         return [images[f.id] for f in fs]
 
     t0 = time.perf_counter()
@@ -713,8 +764,9 @@ def load_inputs(
     else:
         predictor = _predictor("layout", weights.get("layout"))
         preds = predictor.predict(image_batch(layout_frames))
-        layouts = {f.id: np.asarray(p, dtype=np.uint8) for f, p in zip(layout_frames, preds,
-                                                                           strict=True)}
+        layouts = {f.id: np.asarray(p, dtype=np.uint8) if f.id not in blank
+                   else np.zeros_like(np.asarray(p, dtype=np.uint8))  # all unknown
+                   for f, p in zip(layout_frames, preds, strict=True)}
     seconds["layout"] = time.perf_counter() - t0
 
     floor_y, floor_src = capture.floor_y, "capture"
@@ -770,6 +822,8 @@ def load_inputs(
                 {"box": [float(x) for x in d["box"]], "score": float(d.get("score", 1.0))}
                 for d in dets if d.get("class", "door") == "door"
             ]
+            if f.id in blank:
+                found = []
             kept = [b for b in found if b["score"] >= opts.door_score]
             if not kept and f.kind == "door" and found:
                 # A door photo shows a door by the capture protocol: keep its best box even
@@ -783,7 +837,7 @@ def load_inputs(
         room_floor = {r: room_floor.get(r, floor_y) for r in capture.rooms}
     return Inputs(layouts, depths, boxes, floor_y, floor_src,
                   {"layout": layout, "depth": depth if depths else "unused", "doors": doors},
-                  seconds, room_floor, images)
+                  seconds, room_floor, images, warnings=notes)
 
 
 def _camera_heights(capture: Capture, layouts, depths) -> dict[str, float | None]:
@@ -1533,7 +1587,7 @@ def make_plan(
     t_geo, cpu_geo = time.perf_counter(), time.process_time()
     from threadpoolctl import threadpool_limits
 
-    theta0, pre_warnings = None, []
+    theta0, pre_warnings = None, list(inputs.warnings)
     if opts.manhattan == "lines":
         theta0, n_lines = line_manhattan_angle(capture, images=inputs.images)
         if theta0 is None:

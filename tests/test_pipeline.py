@@ -430,3 +430,39 @@ def test_column_fill_on_trusted_labels_adds_ceiling_points_on_the_walls(tmp_path
     assert _score(res, root).area_mape < 1.0
     base = make_plan(capture, options=PlanOptions(resplit_walls=False, ceiling_fill="photos"))
     assert base.observations[first.id].ceiling_only == 0  # it has floor segments: untouched
+
+
+def test_blank_and_very_dark_photos_before_the_networks(tmp_path, monkeypatch):
+    """A black photo is not shown to the networks (its layout is all unknown, the photo is
+    skipped, said in the warnings); a very dark one is stretched before they see it."""
+    from PIL import Image
+
+    import griha.pipeline as pipeline
+    from griha.geometry.fixtures import square_room, write_fixture_capture
+
+    root = write_fixture_capture(tmp_path / "cap", square_room(), width=160, height=120,
+                                 focal=131.25)
+    capture = read_capture(root)
+    black, dark = capture.frames[0], capture.frames[1]
+    for f in capture.frames[2:]:  # fixture photos are uniform grey: give them contrast
+        Image.fromarray(np.linspace(0, 200, 160, dtype=np.uint8)[None, :, None].repeat(
+            120, 0).repeat(3, 2)).save(root / f.image)
+    Image.new("RGB", (160, 120)).save(root / black.image)
+    ramp = np.linspace(0, 20, 160)[None, :, None].repeat(120, 0).repeat(3, 2)  # 0..20 grey
+    Image.fromarray(np.rint(ramp).astype(np.uint8)).save(root / dark.image)
+    seen = []
+
+    class Layouts:  # stands in for the network: the true layouts, photos in capture order
+        def predict(self, images):
+            seen.extend(images)
+            return [capture.load_layout(f) for f in capture.frames]
+
+    monkeypatch.setattr(pipeline, "_predictor", lambda kind, path=None: Layouts())
+    inputs = pipeline.load_inputs(read_capture(root), layout="model", doors="none")
+    assert not inputs.layouts[black.id].any()
+    assert (inputs.layouts[dark.id] == capture.load_layout(dark)).all()
+    assert seen[1].max() == 255 and seen[1].min() == 0  # stretched
+    assert any(f"{black.id}: the photo is blank" in w for w in inputs.warnings)
+    assert any(f"{dark.id}: very low contrast" in w for w in inputs.warnings)
+    result = make_plan(read_capture(root), layout="model", doors="none")
+    assert any(f"{black.id}: the photo is blank" in w for w in result.warnings)

@@ -274,10 +274,13 @@ def _is_inside(path: Path, folder: Path) -> bool:
         return False
 
 
-def _check_out_dir(out: Path, captures: list[Path], force: bool) -> str | None:
+def _check_out_dir(out: Path, captures: list[Path], force: bool,
+                   outs: list[Path] | None = None) -> str | None:
     for c in captures:
-        if _is_inside(out, c):
-            return f"{out}: is inside the capture folder {c}; choose an output folder elsewhere"
+        for o in [out, *(outs or [])]:  # the folder given, and each capture's own in it
+            if _is_inside(o, c):
+                return (f"{o}: is inside the capture folder {c}; choose an output folder "
+                        "elsewhere")
     if out.exists() and not out.is_dir():
         return f"{out}: exists and is not a folder"
     if out.is_dir() and any(out.iterdir()) and not force:
@@ -333,7 +336,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(f"griha plan: {src}: no such capture folder", file=sys.stderr)
         return 1
-    problem = _check_out_dir(args.out, captures, args.force)
+    problem = _check_out_dir(args.out, captures, args.force, outs)
     if problem:
         print(f"griha plan: {problem}", file=sys.stderr)
         return 1

@@ -179,7 +179,10 @@ def write_fixture_capture(
             lab, dep = render_room(poly_w, K, width, height, t_true, q_true, floor_y,
                                    floor_y + ceiling_height)
             fid = f"f{k:04d}"
-            Image.fromarray(np.full((height, width, 3), 128, np.uint8)).save(
+            # a smooth vertical grey ramp (96 .. 160): no edges for the line detector, and
+            # not the blank photo that stage 1 refuses to show the networks
+            ramp = np.linspace(96, 160, height).round().astype(np.uint8)
+            Image.fromarray(np.repeat(np.repeat(ramp[:, None, None], width, 1), 3, 2)).save(
                 out / "images" / f"{fid}.png"
             )
             write_layout_png(out / "layout" / f"{fid}.png", lab)

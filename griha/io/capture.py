@@ -215,6 +215,8 @@ class Capture:
         path = self.path(frame.image)
         try:
             with Image.open(path) as im:
+                if im.mode.startswith("I"):  # 16- or 32-bit grey: Pillow's RGB would clip
+                    return _grey_to_rgb8(np.asarray(im), im.mode)
                 return np.asarray(im.convert("RGB"))
         except (UnidentifiedImageError, OSError) as exc:  # a truncated or corrupt body
             i = self.frames.index(frame) if frame in self.frames else "?"
@@ -304,6 +306,23 @@ def write_depth_png(path: str | Path, depth_m: NDArray[np.floating]) -> None:
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     if not cv2.imwrite(str(path), mm):
         raise OSError(f"{path}: could not write depth PNG")
+
+
+def _grey_to_rgb8(grey: NDArray, mode: str) -> NDArray[np.uint8]:
+    """(H, W) 16-bit (``I;16*``) or 32-bit (``I``) grey pixels -> (H, W, 3) uint8 RGB.
+
+    16-bit values are scaled by 255 / 65535; ``I`` pixels within 0..255 are kept, within
+    0..65535 scaled like 16-bit ones, larger ranges by their maximum.
+
+    >>> _grey_to_rgb8(np.array([[0, 65535, 32896]], np.uint16), "I;16")[0, :, 0].tolist()
+    [0, 255, 128]
+    """
+    g = np.asarray(grey, dtype=np.float64)
+    top = float(g.max()) if g.size else 0.0
+    scale = 1.0 if mode == "I" and top <= 255 else (
+        255.0 / 65535.0 if mode != "I" or top <= 65535 else 255.0 / top)
+    g8 = np.clip(np.rint(g * scale), 0, 255).astype(np.uint8)
+    return np.repeat(g8[..., None], 3, axis=2)
 
 
 def _palette_indices(path: str | Path) -> NDArray[np.uint8] | None:

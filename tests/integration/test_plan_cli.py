@@ -86,6 +86,11 @@ def test_folder_of_captures_in_parallel(tmp_path, capsys):
                  "--workers", "2"]) == 0
     for name in ("a", "b"):
         assert read_plan(out / name / "plan.json").room("room").area == pytest.approx(12, rel=0.01)
+    # the folder of captures itself as OUT would put each plan inside its capture: refused,
+    # also with --force
+    assert main(["plan", str(root), "--out", str(root), *ORACLE, "--force"]) == 1
+    assert "is inside the capture folder" in capsys.readouterr().err
+    assert not (root / "a" / "plan.json").exists()
 
 
 def test_no_model_and_bad_input_messages(tmp_path, capsys, monkeypatch):

@@ -214,3 +214,14 @@ def test_palette_png_layouts_are_read_as_their_indices(capture_dir):
     im.save(capture_dir / f.layout)
     back = read_capture(capture_dir)  # validation accepts it
     np.testing.assert_array_equal(back.load_layout(back.frames[1]), labels)
+
+
+def test_sixteen_bit_grey_photos_are_scaled_not_clipped(capture_dir):
+    """Pillow's RGB conversion of 16-bit grey clips every value above 255 to white."""
+    cap = read_capture(capture_dir)
+    f = cap.frames[0]
+    grey = (np.arange(48 * 64).reshape(48, 64) * 21).astype(np.uint16)  # 0 .. 64491
+    Image.fromarray(grey).save(capture_dir / f.image)
+    rgb = read_capture(capture_dir).load_image(f)
+    assert rgb.shape == (48, 64, 3) and rgb.dtype == np.uint8
+    np.testing.assert_array_equal(rgb[..., 0], np.rint(grey * (255 / 65535)).astype(np.uint8))
