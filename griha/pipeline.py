@@ -751,6 +751,12 @@ def load_inputs(
                 images[f.id] = img if seen is None else seen
         return [images[f.id] for f in fs]
 
+    by_file: dict[str, list[str]] = {}
+    for f in frames:
+        by_file.setdefault(f.image, []).append(f.id)
+    for name, ids in by_file.items():
+        if len(ids) > 1:  # an authoring slip: different poses of one photo
+            notes.append(f"{', '.join(ids)}: frames name the same image file {name}")
     t0 = time.perf_counter()
     layouts: dict[str, NDArray[np.uint8]] = {}
     if layout == "oracle":
@@ -1587,6 +1593,9 @@ def make_plan(
     t_geo, cpu_geo = time.perf_counter(), time.process_time()
     from threadpoolctl import threadpool_limits
 
+    if inputs.layouts and not any(lab.any() for lab in inputs.layouts.values()):
+        raise PipelineError("no photo has any layout label: nothing to build a plan from"
+                            + "".join(f"; {w}" for w in inputs.warnings[:3]))
     theta0, pre_warnings = None, list(inputs.warnings)
     if opts.manhattan == "lines":
         theta0, n_lines = line_manhattan_angle(capture, images=inputs.images)

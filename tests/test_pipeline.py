@@ -466,3 +466,29 @@ def test_blank_and_very_dark_photos_before_the_networks(tmp_path, monkeypatch):
     assert any(f"{dark.id}: very low contrast" in w for w in inputs.warnings)
     result = make_plan(read_capture(root), layout="model", doors="none")
     assert any(f"{black.id}: the photo is blank" in w for w in result.warnings)
+
+
+def test_shared_image_files_are_warned_and_all_blank_photos_refused(tmp_path, monkeypatch):
+    import griha.pipeline as pipeline
+    from griha.geometry.fixtures import square_room, write_fixture_capture
+
+    root = write_fixture_capture(tmp_path / "cap", square_room(), width=160, height=120,
+                                 focal=131.25)
+    data = json.loads((root / "capture.json").read_text())
+    data["frames"][1]["image"] = data["frames"][0]["image"]
+    (root / "capture.json").write_text(json.dumps(data))
+    capture = read_capture(root)
+    result = make_plan(capture)
+    assert any("f0000, f0001: frames name the same image file" in w for w in result.warnings)
+
+    class Layouts:  # whatever it says is dropped: every photo is black
+        def predict(self, images):
+            return [np.full(im.shape[:2], 3, np.uint8) for im in images]
+
+    from PIL import Image
+
+    for f in capture.frames:
+        Image.new("RGB", (160, 120)).save(root / f.image)
+    monkeypatch.setattr(pipeline, "_predictor", lambda kind, path=None: Layouts())
+    with pytest.raises(PipelineError, match="no photo has any layout label.*the photo is blank"):
+        make_plan(read_capture(root), layout="model", doors="none")
