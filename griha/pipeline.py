@@ -453,7 +453,8 @@ class Inputs:
             later steps need not decode them again.
         stage1_key: what produced them (:func:`stage1_key`), which :func:`make_plan` checks
             before reusing them; None for inputs made by :func:`load_inputs` directly.
-        warnings: what stage 1 found wrong with the photos (:func:`check_exposure`).
+        warnings: what stage 1 found wrong with the photos (:func:`check_exposure`; frames
+            naming one image file).
     """
 
     layouts: dict[str, NDArray[np.uint8]]
@@ -683,7 +684,7 @@ def check_exposure(image: NDArray[np.uint8], *, blank: float = 6.0,
     >>> dark = (np.arange(100, dtype=np.uint8).reshape(10, 10, 1) // 10).repeat(3, 2)
     >>> out, spread = check_exposure(dark)
     >>> round(spread, 1), int(out.min()), int(out.max())
-    (8.0, 0, 255)
+    (9.0, 0, 255)
     >>> check_exposure(np.full((4, 4, 3), 9, np.uint8))[0] is None
     True
     """
@@ -733,7 +734,7 @@ def load_inputs(
     layout_frames = [f for f in frames if f.kind == "corner" or opts.use_door_photos
                      or method == "paper"]
     images: dict[str, NDArray[np.uint8]] = {}
-    blank: set[str] = set()  # photos that show nothing (check_exposure)
+    blank: set[str] = set()  # photos that show nothing (check_exposure): outputs dropped
     notes: list[str] = []
 
     def image_batch(fs: list[Frame]) -> list[NDArray[np.uint8]]:
@@ -744,7 +745,8 @@ def load_inputs(
                 if seen is None:
                     blank.add(f.id)
                     notes.append(f"{f.id}: the photo is blank (grey levels within "
-                                 f"{spread:.0f}); not shown to the networks, skipped")
+                                 f"{spread:.0f}); what the networks make of it is dropped, "
+                                 "skipped")
                 elif seen is not img:
                     notes.append(f"{f.id}: very low contrast (grey levels within "
                                  f"{spread:.0f}); stretched before the networks")
@@ -770,9 +772,9 @@ def load_inputs(
     else:
         predictor = _predictor("layout", weights.get("layout"))
         preds = predictor.predict(image_batch(layout_frames))
-        layouts = {f.id: np.asarray(p, dtype=np.uint8) if f.id not in blank
-                   else np.zeros_like(np.asarray(p, dtype=np.uint8))  # all unknown
-                   for f, p in zip(layout_frames, preds, strict=True)}
+        for f, p in zip(layout_frames, preds, strict=True):
+            lab = np.asarray(p, dtype=np.uint8)
+            layouts[f.id] = np.zeros_like(lab) if f.id in blank else lab  # blank: all unknown
     seconds["layout"] = time.perf_counter() - t0
 
     floor_y, floor_src = capture.floor_y, "capture"

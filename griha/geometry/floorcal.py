@@ -369,8 +369,9 @@ def calibrate_floors(
     cals: dict[str, FloorCalibration] = {}
     failed: dict[str, str] = {}
     own_strong = np.zeros(len(names), bool)  # rooms that may leave the trend (last round)
-    trend_hat: NDArray[np.float64] | None = None  # (a, b) of the last solve, and their
-    trend_cov = np.full((2, 2), np.nan)  # covariance: rooms without walls follow the trend
+    # the trend (a, b) of the last solve and its covariance, which rooms without walls follow
+    trend_hat: NDArray[np.float64] | None = None
+    trend_cov = np.full((2, 2), np.nan)
     for _ in range(rounds):
         rows: list[tuple[int, int, str, float, float, int]] = []  # wall, room, frame, o, a, ax
         n_walls = 0

@@ -319,8 +319,11 @@ def _grey_to_rgb8(grey: NDArray, mode: str) -> NDArray[np.uint8]:
     """
     g = np.asarray(grey, dtype=np.float64)
     top = float(g.max()) if g.size else 0.0
-    scale = 1.0 if mode == "I" and top <= 255 else (
-        255.0 / 65535.0 if mode != "I" or top <= 65535 else 255.0 / top)
+    scale = 255.0 / 65535.0
+    if mode == "I" and top <= 255:
+        scale = 1.0
+    elif mode == "I" and top > 65535:
+        scale = 255.0 / top
     g8 = np.clip(np.rint(g * scale), 0, 255).astype(np.uint8)
     return np.repeat(g8[..., None], 3, axis=2)
 
