@@ -98,6 +98,17 @@ class Augment:
             fraction uniform in ``crop_height`` (16:9: 0.75), either with equal chance.
         crop_width: (low, high) width fractions.
         crop_height: (low, high) height fractions.
+        blur: probability of a Gaussian blur of sigma uniform in ``blur_sigma`` (pixels of the
+            input size: a phone photo's optics and the resize to the input).
+        blur_sigma: (low, high) of that sigma.
+        noise: sensor noise: Gaussian, its standard deviation uniform in ``[0, noise]`` grey
+            levels (0: none).
+        jpeg: probability of a JPEG re-encoding at a quality uniform in ``jpeg_quality``
+            (capture apps compress differently from the renderer of the training photos).
+        jpeg_quality: (low, high) JPEG quality.
+
+    The last three (off by default) come after the colour changes, in the order a camera
+    applies them: optics, sensor, compression.
     """
 
     flip: float = 0.5
@@ -107,6 +118,11 @@ class Augment:
     crop: float = 0.0
     crop_width: tuple[float, float] = (0.5, 0.9)
     crop_height: tuple[float, float] = (0.7, 0.9)
+    blur: float = 0.0
+    blur_sigma: tuple[float, float] = (0.3, 1.0)
+    noise: float = 0.0
+    jpeg: float = 0.0
+    jpeg_quality: tuple[int, int] = (30, 95)
 
     def __call__(
         self, image: NDArray[np.uint8], labels: NDArray[np.uint8], rng: np.random.Generator
@@ -147,7 +163,19 @@ class Augment:
             bias = rng.uniform(-self.jitter, self.jitter) * 0.5
             img = (img - 0.5) * contrast + 0.5 + bias
             img = img * gain
+        if self.blur > 0 and rng.random() < self.blur:
+            sigma = float(rng.uniform(*self.blur_sigma))
+            img = cv2.GaussianBlur(np.ascontiguousarray(img), (0, 0), sigma)
+        if self.noise > 0:
+            std = float(rng.uniform(0.0, self.noise)) / 255.0
+            img = img + rng.normal(0.0, std, img.shape).astype(np.float32)
         image = np.clip(img * 255.0 + 0.5, 0, 255).astype(np.uint8)
+        if self.jpeg > 0 and rng.random() < self.jpeg:
+            quality = int(rng.integers(self.jpeg_quality[0], self.jpeg_quality[1] + 1))
+            ok, buf = cv2.imencode(".jpg", np.ascontiguousarray(image[..., ::-1]),
+                                   [cv2.IMWRITE_JPEG_QUALITY, quality])
+            if ok:
+                image = cv2.imdecode(buf, cv2.IMREAD_COLOR)[..., ::-1]
         return np.ascontiguousarray(image), np.ascontiguousarray(labels)
 
 

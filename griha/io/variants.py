@@ -14,12 +14,14 @@ costs:
 - ``double``: twice the resolution (bicubic), intrinsics scaled;
 - ``phone``: a phone camera's resolution, about 4000 px wide (the integer factor nearest
   ``4000 / width``, at least 1; bicubic), intrinsics scaled: 12 MP photos of 320 x 240 ones;
+- ``jpeg``: the photos compressed harder, as JPEG of quality 70 (``images/<name>.jpg``;
+  capture apps choose their own; the synthetic world's phones write 78-95);
 - ``no_floor_y``: ``floor_y`` unknown (no ARCore plane);
 - ``frame_intrinsics``: the intrinsics written per frame instead of once.
 
 Photos, depth and layout maps are transformed alike (depth and layout by nearest
 neighbour), door boxes are turned, cropped (boxes left with no width dropped) or scaled.
-Photos are written as PNG (lossless, ``images/<name>.png``), so that a variant differs from
+Photos are written as PNG (lossless, ``images/<name>.png``; ``jpeg`` excepted), so that a variant differs from
 its source only by what it is meant to change: re-encoding the JPEG photos alone moved the
 mean area error of the same 6 captures by 1.8 points. The source folder is only read;
 ``ground_truth.json`` is copied.
@@ -51,7 +53,9 @@ from griha.io.upright import turn_frame
 
 __all__ = ["VARIANTS", "write_variant"]
 
-VARIANTS = ("sideways", "portrait", "wide", "double", "phone", "no_floor_y", "frame_intrinsics")
+VARIANTS = ("sideways", "portrait", "wide", "double", "phone", "jpeg", "no_floor_y",
+            "frame_intrinsics")
+JPEG_QUALITY = 70  # the ``jpeg`` variant's
 
 Raster = Callable[[NDArray, bool], NDArray]  # (array, is_label_or_depth) -> array
 
@@ -125,10 +129,10 @@ def write_variant(src: str | Path, dst: str | Path, variant: str) -> Path:
             K2, raster, box = _scale(K, max(1, round(4000 / K.width)))
         else:
             K2, raster, box = K, (lambda a, nearest: a), (lambda b: tuple(b))
-        _write_rasters(cap, f, dst, raster)
+        image = _write_rasters(cap, f, dst, raster, jpeg=variant == "jpeg")
         doors = None if f.doors is None else tuple(
             b2 for b2 in (box(b) for b in f.doors) if b2 is not None)
-        frames.append(replace(f, image=_png_name(f.image), intrinsics=K2, doors=doors,
+        frames.append(replace(f, image=image, intrinsics=K2, doors=doors,
                               own_intrinsics=f.own_intrinsics or variant == "frame_intrinsics"))
     first = frames[0].intrinsics if frames else K0
     new = Capture(root=dst, intrinsics=first if variant != "frame_intrinsics" else K0,
@@ -142,7 +146,12 @@ def _png_name(relative: str) -> str:
     return str(Path(relative).with_suffix(".png"))
 
 
-def _write_rasters(cap: Capture, f: Frame, dst: Path, raster: Raster) -> None:
+def _write_rasters(cap: Capture, f: Frame, dst: Path, raster: Raster, jpeg: bool = False) -> str:
+    """Write the frame's photo (PNG, or JPEG of :data:`JPEG_QUALITY`), depth and layout.
+
+    Returns:
+        The photo's path relative to ``dst``.
+    """
     from PIL import Image
 
     def target(rel: str) -> Path:
@@ -150,8 +159,15 @@ def _write_rasters(cap: Capture, f: Frame, dst: Path, raster: Raster) -> None:
         p.parent.mkdir(parents=True, exist_ok=True)
         return p
 
-    Image.fromarray(raster(cap.load_image(f), False)).save(target(_png_name(f.image)))
+    photo = Image.fromarray(raster(cap.load_image(f), False))
+    if jpeg:
+        image = str(Path(f.image).with_suffix(".jpg"))
+        photo.save(target(image), quality=JPEG_QUALITY)
+    else:
+        image = _png_name(f.image)
+        photo.save(target(image))
     if f.depth is not None:
         write_depth_png(target(f.depth), raster(read_depth_png(cap.path(f.depth)), True))
     if f.layout is not None:
         write_layout_png(target(f.layout), raster(read_layout_png(cap.path(f.layout)), True))
+    return image

@@ -156,6 +156,39 @@ def test_crop_augmentation_stretches_a_window_back_to_the_input_size():
     np.testing.assert_array_equal(off(image, labels, np.random.default_rng(0))[1], labels)
 
 
+def test_degradation_augmentations_blur_add_noise_and_compress_the_photo_only():
+    from griha.data.layout import Augment
+
+    h, w = 48, 64
+    labels = np.full((h, w), 3, np.uint8)
+    labels[30:] = 1
+    checker = ((np.indices((h, w)).sum(0) % 2) * 200 + 28).astype(np.uint8)
+    image = np.repeat(checker[..., None], 3, axis=2)
+    plain = dict(flip=0.0, rotate_deg=0.0, gamma=1.0, jitter=0.0)
+    rng = np.random.default_rng
+    # off (the default): the photo as it was, and no random numbers drawn for them
+    out, lab = Augment(**plain)(image, labels, rng(0))
+    np.testing.assert_array_equal(out, image)
+    np.testing.assert_array_equal(lab, labels)
+    # a 1 px blur flattens a 1 px checkerboard: levels 28 / 228 -> within 40 of 128
+    out, lab = Augment(**plain, blur=1.0, blur_sigma=(1.0, 1.0))(image, labels, rng(0))
+    np.testing.assert_array_equal(lab, labels)
+    assert np.abs(out[4:-4, 4:-4].astype(int) - 128).max() < 40
+    # noise of at most 8 levels on a flat grey photo: mean kept, spread 0 < std <= 8
+    flat = np.full((h, w, 3), 128, np.uint8)
+    out, _ = Augment(**plain, noise=8.0)(flat, labels, rng(1))
+    assert abs(out.mean() - 128) < 0.5 and 0 < out.std() <= 8
+    # JPEG at quality 95 keeps a smooth photo within a few levels; at 5 it does not
+    ramp = np.repeat(np.linspace(40, 200, w, dtype=np.float32)[None, :, None], h, 0)
+    ramp = np.repeat(ramp, 3, 2).astype(np.uint8)
+    hi, _ = Augment(**plain, jpeg=1.0, jpeg_quality=(95, 95))(ramp, labels, rng(0))
+    lo, _ = Augment(**plain, jpeg=1.0, jpeg_quality=(5, 5))(checker[..., None].repeat(3, 2),
+                                                            labels, rng(0))
+    assert hi.dtype == np.uint8 and hi.shape == ramp.shape
+    assert np.abs(hi.astype(int) - ramp).max() <= 4
+    assert np.abs(lo.astype(int) - checker[..., None]).mean() > 10
+
+
 def test_hidden_floor_columns_find_furniture_in_front_of_the_walls_foot():
     """A level camera 1.5 m above the floor facing a wall 4 m away; a box 1 m in front of the
     wall's foot in the right half of the photo (depth 3 m where the floor should be)."""

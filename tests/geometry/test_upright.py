@@ -153,6 +153,10 @@ def test_variants_are_valid_and_see_the_world_where_the_source_does(fixture_capt
         assert tuple(uv) == expect
         assert lab2[uv[1], uv[0]] == lab[70, 40]
     assert var.frames[0].own_intrinsics == (variant == "frame_intrinsics")
+    assert g.image.endswith(".jpg" if variant == "jpeg" else ".png")
+    if variant in ("jpeg", "no_floor_y", "frame_intrinsics"):  # the same pixels, near enough
+        diff = np.abs(var.load_image(g).astype(int) - src.load_image(f))
+        assert 0 < diff.mean() < 3 if variant == "jpeg" else diff.max() == 0
     with pytest.raises(FileExistsError):
         write_variant(fixture_capture, out, variant)
 
