@@ -21,9 +21,10 @@ costs:
 
 Photos, depth and layout maps are transformed alike (depth and layout by nearest
 neighbour), door boxes are turned, cropped (boxes left with no width dropped) or scaled.
-Photos are written as PNG (lossless, ``images/<name>.png``; ``jpeg`` excepted), so that a variant differs from
-its source only by what it is meant to change: re-encoding the JPEG photos alone moved the
-mean area error of the same 6 captures by 1.8 points. The source folder is only read;
+Photos are written as PNG (lossless, ``images/<name>.png``; ``jpeg`` excepted), so that a
+variant differs from its source only by what it is meant to change: re-encoding the JPEG
+photos alone moved the mean area error of the same 6 captures by 1.8 points (which the
+``jpeg`` variant now measures on purpose). The source folder is only read;
 ``ground_truth.json`` is copied.
 """
 
