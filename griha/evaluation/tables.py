@@ -2,7 +2,8 @@
 
 Sources (all under ``results/``):
 
-- Table 1 (depth): ``depth_focal_cpu_ema.csv`` (bundled model), ``depth_mixed_cpu_ema.csv``
+- Table 1 (depth): ``depth_focal_cpu_ema.csv`` (bundled model), ``depth_focal_cpu_ema_rerender.csv``
+  (its continuation on today's renders, not bundled), ``depth_mixed_cpu_ema.csv``
   and ``depth_mixed_cpu.csv`` (its third and second stages), ``depth_synth_cpu.csv`` (its
   first, synthetic-only stage) and ``depth_finetune_7scenes.csv`` (the 7-Scenes fine-tuned
   model), written by ``eval/depth.py``.
@@ -108,9 +109,11 @@ def table1(results: Path) -> str | None:
     body = []
     for name, label, only_7scenes in (
         ("depth_focal_cpu_ema.csv", "bundled `depth.pt` (stage 4, one focal length)", False),
-        ("depth_mixed_cpu_ema.csv", "stage 3 (weight average)", False),
-        ("depth_mixed_cpu.csv", "stage 2 (synthetic + 7-Scenes)", False),
-        ("depth_synth_cpu.csv", "stage 1 alone (synthetic only)", False),
+        ("depth_focal_cpu_ema_rerender.csv", "stage 4 continued on today's renders "
+         "(not bundled)", False),
+        ("depth_mixed_cpu_ema.csv", "stage 3 (weight average) [earlier renders]", False),
+        ("depth_mixed_cpu.csv", "stage 2 (synthetic + 7-Scenes) [earlier renders]", False),
+        ("depth_synth_cpu.csv", "stage 1 alone (synthetic only) [earlier renders]", False),
         ("depth_finetune_7scenes.csv", "stage 1 fine-tuned on 7-Scenes alone", True),
     ):
         for r in _read_csv(results / name):
@@ -222,7 +225,12 @@ def render_all(results_dir: str | Path, commit: str) -> str:
                  "test = frames 480–598 of the same kitchen sequence, not used for training; "
                  "`median`: after per-image median scaling. SSIM and "
                  "PSNR on depth clipped to [0, 10] m and scaled to [0, 1] (data range 1), valid "
-                 "pixels only.\n")
+                 "pixels only. Rows marked [earlier renders] were measured on the test split "
+                 "as an earlier version of the synthetic world's renderer drew it (their "
+                 "7-Scenes rows are comparable, their synthetic rows are not; the bundled "
+                 "model's own earlier rows are in the history of "
+                 "`results/depth_focal_cpu_ema.md`); their weights are not in the repository "
+                 "to measure again.\n")
     parts.append(t1 or "_not run yet_")
     parts.append("\nQuoted from the paper (its own photos, not run here): "
                  + ", ".join(f"{k} SSIM {v[0]} / PSNR {v[1]} dB" for k, v in PAPER_TABLE1.items()))
