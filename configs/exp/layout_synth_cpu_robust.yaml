@@ -15,3 +15,7 @@ data:
     jpeg: 0.3
 trainer:
   max_time: "00:01:15:00"
+  # validate (and checkpoint) four times per epoch: a run stopped by max_time keeps its last
+  # validated quarter; the first run of this file validated once per epoch and lost the 2417
+  # steps of its second epoch (Lightning saves last.ckpt only at a validation or epoch end)
+  val_check_interval: 0.25

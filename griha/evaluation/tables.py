@@ -238,8 +238,10 @@ def render_all(results_dir: str | Path, commit: str) -> str:
     t2 = table2(results)
     parts.append("\n### Table 2 — layout (synthetic test split)\n")
     parts.append("Command: `python eval/layout.py --weights rgb=data/weights/layout.pt --out "
-                 "results/layout_synth` (per-photo `results/layout_synth.csv`; the RGB + line-map "
-                 "ablation is in `results/layout_synth.md`). LSUN pixel error and corner error "
+                 "results/layout_synth` (per-photo `results/layout_synth.csv`), on the test "
+                 "split as today's renderer draws it; the RGB + line-map ablation and the bundled "
+                 "network's rows on the earlier renders are in "
+                 "`results/layout_synth_earlier_renders.md`. LSUN pixel error and corner error "
                  "(% of the image diagonal), means over photos.\n")
     parts.append(t2 or "_not run yet_")
     parts.append("\nQuoted from the paper: pixel error 3.38–4.15 %, corner error 1.04–1.30 %.")
