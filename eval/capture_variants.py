@@ -6,7 +6,8 @@
 Each capture (the first ``--limit`` of each preset's split) is rewritten as every variant of
 :mod:`griha.io.variants` (sideways sensor images, upright 3:4 and 16:9 crops, double
 resolution, 12 MP phone resolution (about 3 minutes per capture: writing its PNGs and
-planning them), no ``floor_y``, per-frame intrinsics) into a temporary folder, and planned
+planning them), the photos JPEG-compressed at quality 70, no ``floor_y``,
+per-frame intrinsics) into a temporary folder, and planned
 with the bundled models (``make_plan`` defaults: layout, doors and, where needed, depth from
 the networks) and with oracle layout and depth (the geometry alone), as well as unchanged
 (``as_stored``). Writes per-capture rows to ``<out>.csv`` and the mean area and aspect MAPE
