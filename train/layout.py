@@ -37,7 +37,10 @@ def run(cfg: DictConfig) -> dict[str, float]:
     trainer = instantiate(cfg.trainer, callbacks=callbacks, logger=loggers or False)
     write_run_record(out_dir, cfg, seed=int(cfg.seed), task=cfg.get("task"))
 
-    trainer.fit(model, datamodule=datamodule, ckpt_path=cfg.get("ckpt_path"))
+    # The run's own checkpoints hold its Hydra config (not plain tensors): resuming one
+    # needs the full unpickler, as in train/depth.py.
+    trainer.fit(model, datamodule=datamodule, ckpt_path=cfg.get("ckpt_path"),
+                weights_only=False if cfg.get("ckpt_path") else None)
     metrics = scalar_metrics(trainer.callback_metrics)
 
     best = best_checkpoint(callbacks)

@@ -104,3 +104,17 @@ def test_export_of_a_run_stopped_before_its_own_export(tmp_path, synth_root):
     assert LayoutPredictor.from_weights(out).input_size == (32, 48)
     with pytest.raises(SystemExit, match="exists"):
         module.export_run(run, "last")
+
+
+def test_a_run_resumes_from_its_own_checkpoint(tmp_path, synth_root):
+    """``ckpt_path=`` continues a run: its checkpoints hold the Hydra config, which torch's
+    default ``weights_only`` loading refused."""
+    overrides = TINY + ["trainer.max_epochs=1", "test=false", "export_weights=false"]
+    _train_module().run(_cfg(tmp_path / "a", synth_root, [*overrides, "trainer.max_steps=2"]))
+    last = tmp_path / "a" / "run" / "checkpoints" / "last.ckpt"
+    assert torch.load(last, map_location="cpu", weights_only=False)["global_step"] == 2
+    _train_module().run(_cfg(tmp_path / "b", synth_root, [*overrides, "trainer.max_steps=4",
+                                                          "trainer.max_epochs=3",
+                                                          f"ckpt_path={last}"]))
+    resumed = tmp_path / "b" / "run" / "checkpoints" / "last.ckpt"
+    assert torch.load(resumed, map_location="cpu", weights_only=False)["global_step"] == 4
