@@ -10,7 +10,7 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
-__all__ = ["instantiate_group", "scalar_metrics", "best_checkpoint", "load_net_weights"]
+__all__ = ["instantiate_group", "scalar_metrics", "best_checkpoint", "load_net_weights", "fit"]
 
 
 def instantiate_group(group: Mapping[str, Any] | None) -> list[Any]:
@@ -33,6 +33,17 @@ def scalar_metrics(metrics: Mapping[str, Any]) -> dict[str, float]:
         elif isinstance(value, int | float):
             out[key] = float(value)
     return out
+
+
+def fit(trainer: Any, model: Any, datamodule: Any, ckpt_path: str | None = None) -> None:
+    """``trainer.fit``, resuming from ``ckpt_path`` when given (None: a fresh run).
+
+    The runs' own checkpoints hold their Hydra config (older ones pickled Hydra partials), not
+    plain tensors: trusted files, read with the full unpickler (torch's default
+    ``weights_only`` loading refuses them).
+    """
+    trainer.fit(model, datamodule=datamodule, ckpt_path=ckpt_path,
+                weights_only=False if ckpt_path else None)
 
 
 def best_checkpoint(callbacks: Iterable[Any]) -> str:

@@ -23,7 +23,7 @@ def run(cfg: DictConfig) -> dict[str, float]:
     from griha.models.depth_infer import export_weights
     from griha.models.depth_module import load_net_weights
     from griha.runrecord import write_run_record
-    from griha.training import best_checkpoint, instantiate_group, scalar_metrics
+    from griha.training import best_checkpoint, fit, instantiate_group, scalar_metrics
 
     if cfg.get("torch_threads"):
         torch.set_num_threads(int(cfg.torch_threads))
@@ -38,9 +38,7 @@ def run(cfg: DictConfig) -> dict[str, float]:
     trainer = instantiate(cfg.trainer, callbacks=callbacks, logger=loggers or False)
     write_run_record(out_dir, cfg, seed=int(cfg.seed), task=cfg.get("task"))
 
-    # Resuming reads our own checkpoints (older ones pickled Hydra partials): trusted files.
-    trainer.fit(model, datamodule=datamodule, ckpt_path=cfg.get("ckpt_path"),
-                weights_only=False if cfg.get("ckpt_path") else None)
+    fit(trainer, model, datamodule, cfg.get("ckpt_path"))
     metrics = scalar_metrics(trainer.callback_metrics)
 
     best = best_checkpoint(callbacks)

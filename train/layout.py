@@ -22,7 +22,7 @@ def run(cfg: DictConfig) -> dict[str, float]:
 
     from griha.models.layout_module import export_run_weights
     from griha.runrecord import write_run_record
-    from griha.training import best_checkpoint, instantiate_group, scalar_metrics
+    from griha.training import best_checkpoint, fit, instantiate_group, scalar_metrics
 
     if cfg.get("torch_threads"):
         torch.set_num_threads(int(cfg.torch_threads))
@@ -37,10 +37,7 @@ def run(cfg: DictConfig) -> dict[str, float]:
     trainer = instantiate(cfg.trainer, callbacks=callbacks, logger=loggers or False)
     write_run_record(out_dir, cfg, seed=int(cfg.seed), task=cfg.get("task"))
 
-    # The run's own checkpoints hold its Hydra config (not plain tensors): resuming one
-    # needs the full unpickler, as in train/depth.py.
-    trainer.fit(model, datamodule=datamodule, ckpt_path=cfg.get("ckpt_path"),
-                weights_only=False if cfg.get("ckpt_path") else None)
+    fit(trainer, model, datamodule, cfg.get("ckpt_path"))
     metrics = scalar_metrics(trainer.callback_metrics)
 
     best = best_checkpoint(callbacks)

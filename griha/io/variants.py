@@ -117,8 +117,8 @@ def write_variant(src: str | Path, dst: str | Path, variant: str) -> Path:
     for f in cap.frames:
         K = f.intrinsics
         if variant == "sideways":  # one clockwise turn: three counter-clockwise
-            _write_rasters(cap, f, dst, lambda a, nearest: turn_raster(a, 3))
-            frames.append(replace(turn_frame(f, 3), image=_png_name(f.image)))
+            image = _write_rasters(cap, f, dst, lambda a, nearest: turn_raster(a, 3))
+            frames.append(replace(turn_frame(f, 3), image=image))
             continue
         if variant == "portrait":
             K2, raster, box = _crop(K, min(K.width, int(round(K.height * 3 / 4))), K.height)
@@ -143,10 +143,6 @@ def write_variant(src: str | Path, dst: str | Path, variant: str) -> Path:
     return dst
 
 
-def _png_name(relative: str) -> str:
-    return str(Path(relative).with_suffix(".png"))
-
-
 def _write_rasters(cap: Capture, f: Frame, dst: Path, raster: Raster, jpeg: bool = False) -> str:
     """Write the frame's photo (PNG, or JPEG of :data:`JPEG_QUALITY`), depth and layout.
 
@@ -160,13 +156,9 @@ def _write_rasters(cap: Capture, f: Frame, dst: Path, raster: Raster, jpeg: bool
         p.parent.mkdir(parents=True, exist_ok=True)
         return p
 
-    photo = Image.fromarray(raster(cap.load_image(f), False))
-    if jpeg:
-        image = str(Path(f.image).with_suffix(".jpg"))
-        photo.save(target(image), quality=JPEG_QUALITY)
-    else:
-        image = _png_name(f.image)
-        photo.save(target(image))
+    image = str(Path(f.image).with_suffix(".jpg" if jpeg else ".png"))
+    Image.fromarray(raster(cap.load_image(f), False)).save(
+        target(image), **({"quality": JPEG_QUALITY} if jpeg else {}))
     if f.depth is not None:
         write_depth_png(target(f.depth), raster(read_depth_png(cap.path(f.depth)), True))
     if f.layout is not None:
