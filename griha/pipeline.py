@@ -245,7 +245,9 @@ class PlanOptions:
             two walls of a layout meet side by side, a vertical line whose azimuth from the
             camera does not depend on heights): a room side without a wall segment is placed
             where these rays meet its neighbouring walls
-            (:func:`~griha.geometry.walls.fit_room_rectangle`); on the
+            (:func:`~griha.geometry.walls.fit_room_rectangle`; with true layouts, which are
+            not re-split, only for a room with exactly one such side, which would otherwise
+            be lost: a 16:9 photo can cut off a wall's foot); on the
             benchmark offices floors with the layout network (``eval/model_plans.py``), 7.27
             -> 6.47 % area and 5.37 -> 4.02 % aspect MAPE.
         corner_adjust: with ``corner_rays``, also adjust every room's rectangle so that its
@@ -936,9 +938,10 @@ def observe_frames(
                 if seg is not None:
                     o.segments.append(seg)
             o.points = np.concatenate(parts) if parts else np.zeros((0, 2))
-            # the corner rays serve the walls of re-split (learned) layouts only
+            # the corner rays serve the walls of re-split (learned) layouts, and with true
+            # layouts only a side that no photo shows the foot of (solve_rooms)
             for uv in (wall_wall_edges(lab).values()
-                       if options.corner_rays and options.resplit_walls else ()):
+                       if options.corner_rays else ()):
                 d = vertical_edge_direction(uv, K, q)
                 if d is not None:
                     o.corner_rays.append(d)
@@ -1414,13 +1417,26 @@ def solve_rooms(
                 rays = [(np.array([o.frame.pose.t[0], -o.frame.pose.t[2]]),
                          rotation_2d(-o.yaw_correction) @ d)
                         for o in room_obs for d in o.corner_rays] if options.corner_rays else []
-                fit = fit_room_rectangle(segs, theta, fixed_directions=options.local,
-                                         fill_missing=bool(options.resplit_walls),
-                                         support=options.wall_support, corner_rays=rays,
-                                         corner_adjust=bool(options.corner_adjust),
-                                         ray_sd=options.corner_ray_sd,
-                                         wall_sd=options.corner_wall_sd,
-                                         photo_offset=options.wall_photo_offset)
+                fit_args = dict(fixed_directions=options.local, support=options.wall_support,
+                                corner_adjust=bool(options.corner_adjust),
+                                ray_sd=options.corner_ray_sd, wall_sd=options.corner_wall_sd,
+                                photo_offset=options.wall_photo_offset)
+                try:
+                    fit = fit_room_rectangle(segs, theta,
+                                             fill_missing=bool(options.resplit_walls),
+                                             corner_rays=rays if options.resplit_walls else [],
+                                             **fit_args)
+                except RoomFitError as exc:
+                    if (options.resplit_walls or not options.local
+                            or len(exc.missing) != 1):
+                        raise
+                    # True layouts: one side whose foot no photo shows (a wide photo cuts it
+                    # off) is filled from the room's other evidence (the corner rays, else
+                    # the boundary points' percentile) rather than losing the room, which
+                    # scores 100 %; with two sides unseen the room is reported unsolved.
+                    fit = fit_room_rectangle(segs, theta, fill_missing=True,
+                                             corner_rays=rays, **fit_args)
+                    rep.warnings.append(f"room {room!r}: {exc}; filled in")
                 rep.polygon, rep.frames = ensure_ccw(fit.polygon), fit.frames
                 rep.segments = segs
                 rep.warnings.extend(fit.warnings)

@@ -175,6 +175,28 @@ def test_unsolvable_room_is_reported_not_invented(tmp_path):
     assert any("not solved" in w for w in result.warnings)
 
 
+def test_true_layouts_with_one_wall_foot_unseen_still_solve_the_room(square, tmp_path):
+    """A 16:9 crop can cut off a wall's foot in every photo that sees it: with true layouts
+    (no re-split) that side has no segment; the room is filled in on it, not lost."""
+    from PIL import Image
+
+    cap_dir = shutil.copytree(square, tmp_path / "footless")
+    for path in sorted((cap_dir / "layout").glob("*.png")):
+        lab = np.array(Image.open(path))
+        for u in range(lab.shape[1]):  # wall 3 (the y = 0 side) reaches the image bottom
+            rows = np.nonzero(lab[:, u] == 3)[0]
+            if len(rows):
+                lab[rows[0]:, u] = np.where(lab[rows[0]:, u] == 1, 3, lab[rows[0]:, u])
+        Image.fromarray(lab).save(path)
+    res = make_plan(read_capture(cap_dir), options=PlanOptions(ceiling_fill="off"))
+    room = res.rooms[0]
+    assert room.solved, room.error
+    assert any("no wall found on the bottom" in w and "filled in" in w for w in room.warnings)
+    # the bottom side is placed where the photos' corner rays (exact here) meet the side walls
+    assert res.plan.room("room").area == pytest.approx(12.0, rel=0.01)
+    assert any("corners on the neighbouring walls" in w for w in room.warnings)
+
+
 def test_ablation_switches_change_the_steps(lshape):
     capture = read_capture(lshape)
     base = make_plan(capture, method="paper")

@@ -34,7 +34,16 @@ __all__ = [
 
 
 class RoomFitError(ValueError):
-    """A room cannot be solved from its segments (the message says why)."""
+    """A room cannot be solved from its segments (the message says why).
+
+    Attributes:
+        missing: the sides (``"bottom"``, ``"right"``, ``"top"``, ``"left"``) without a wall,
+            when that is the reason; empty otherwise.
+    """
+
+    def __init__(self, message: str, missing: list[str] | None = None) -> None:
+        super().__init__(message)
+        self.missing = list(missing or [])
 
 
 @dataclass
@@ -348,7 +357,7 @@ def fit_room_rectangle(
     if missing:
         raise RoomFitError(
             f"no wall found on the {', '.join(missing)} side(s) of the room "
-            f"({len(used)} usable wall segments)"
+            f"({len(used)} usable wall segments)", missing
         )
     if corner_adjust and corner_rays and fixed_directions:
         n_used = adjust_to_corner_rays(walls, corner_rays, theta, wall_sd=wall_sd,

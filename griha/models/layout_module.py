@@ -55,6 +55,8 @@ class LayoutModule(L.LightningModule):
         n_overlays: overlays logged to TensorBoard per validation epoch.
         init_weights: optional Lightning checkpoint or exported weights file
             (``data/weights/layout.pt``) to start from (continued training, fine-tuning).
+        scheduler_interval: ``"epoch"`` (the scheduler steps once per epoch) or ``"step"``
+            (once per optimisation step: an annealing within one long epoch).
     """
 
     def __init__(
@@ -66,13 +68,18 @@ class LayoutModule(L.LightningModule):
         use_room_type_head: bool = True,
         n_overlays: int = 4,
         init_weights: str | None = None,
+        scheduler_interval: str = "epoch",
     ) -> None:
         super().__init__()
+        if scheduler_interval not in ("epoch", "step"):
+            raise ValueError(f"scheduler_interval: expected 'epoch' or 'step', got "
+                             f"{scheduler_interval!r}")
         self.save_hyperparameters(ignore=["net", "loss"])
         self.net = net
         self.loss = loss
         self.optimizer_factory = optimizer
         self.scheduler_factory = scheduler
+        self.scheduler_interval = scheduler_interval
         self.use_room_type_head = use_room_type_head
         self.n_overlays = n_overlays
         if init_weights:
@@ -148,7 +155,8 @@ class LayoutModule(L.LightningModule):
         opt = self.optimizer_factory(params=self.parameters())
         if self.scheduler_factory is None:
             return opt
-        return {"optimizer": opt, "lr_scheduler": {"scheduler": self.scheduler_factory(opt)}}
+        return {"optimizer": opt, "lr_scheduler": {"scheduler": self.scheduler_factory(opt),
+                                                   "interval": self.scheduler_interval}}
 
 
 def export_run_weights(net: nn.Module, cfg: Any, path: str | Path, **meta: Any) -> Path:

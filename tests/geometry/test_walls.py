@@ -85,10 +85,12 @@ def test_rotated_frame():
 
 def test_missing_wall_is_an_error():
     segs = [s for s in _segments() if not np.allclose(s.points[:, 0], 0.0)]
-    with pytest.raises(RoomFitError, match="left"):
+    with pytest.raises(RoomFitError, match="left") as err:
         fit_room_rectangle(segs, 0.0)
-    with pytest.raises(RoomFitError, match="no wall-floor"):
+    assert err.value.missing == ["left"]
+    with pytest.raises(RoomFitError, match="no wall-floor") as err:
         fit_room_rectangle([], 0.0)
+    assert err.value.missing == []
 
 
 def test_yaw_correction_undoes_a_turned_photo():
