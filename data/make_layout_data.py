@@ -8,7 +8,8 @@ Writes ``<out>/<preset>/<split>/s<seed>/`` for the presets classrooms, labs and 
 rooms, without depth maps (``--depth``: with them, for the hidden-boundary weights of
 ``data.hidden_weight``, see :class:`griha.data.layout.LayoutDataset`). Seeds start at
 7_000_000 (train), 7_100_000 (val) and 7_200_000 (test), away from the synthetic benchmark's,
-so the benchmark's test split stays unseen.
+so the benchmark's test split stays unseen. A capture already there is kept when this
+checkout's renderer drew it (``griha.synth.provenance``), else drawn again.
 """
 
 from __future__ import annotations
@@ -23,6 +24,8 @@ CLUTTER = ("none", "light", "heavy")
 
 
 def main() -> int:
+    from griha.synth.provenance import is_current
+
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=Path("data/generated/layout_train"))
     parser.add_argument("--captures", type=int, default=20, help="training captures per preset")
@@ -39,8 +42,8 @@ def main() -> int:
             for i in range(n):
                 seed = base + 1000 * p + i
                 out = args.out / preset / split / f"s{seed}"
-                if (out / "capture.json").is_file():
-                    continue
+                if (out / "capture.json").is_file() and is_current(out):
+                    continue  # kept: complete and drawn by this checkout's renderer
                 cmd = griha + [str(out), "--preset", preset, "--seed", str(seed),
                                "--clutter", CLUTTER[i % 3], "--width", str(args.size[0]),
                                "--height", str(args.size[1]), "--views-per-corner", "2",

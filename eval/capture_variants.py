@@ -36,6 +36,7 @@ def main(argv: list[str] | None = None) -> int:
     from griha.metrics.plan import score_plan
     from griha.pipeline import make_plan
     from griha.runrecord import git_commit
+    from griha.synth.provenance import describe
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--roots", type=Path, default=Path("data/generated/synth"))
@@ -95,7 +96,8 @@ def main(argv: list[str] | None = None) -> int:
         f"({', '.join(args.presets)}), each rewritten by `griha.io.variants`. `model`: "
         f"`make_plan` with the {which}bundled networks (layout, doors; depth only where "
         "`floor_y` is unknown); `oracle`: the capture's layout and depth files (turned or "
-        "cropped with the photos). Mean over captures of the contract's area and aspect MAPE (%).",
+        "cropped with the photos). Mean over captures of the contract's area and aspect MAPE (%). "
+        + describe(sorted({str(j[1]) for j in jobs})),
         "",
         "| variant | image size | inputs | captures | area MAPE % | aspect MAPE % | "
         "missing rooms |",

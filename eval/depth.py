@@ -25,6 +25,7 @@ from griha.data.depth import CaptureDepthDataset, RGBDFolderDataset
 from griha.metrics.depth import DEPTH_METRICS, depth_metrics, mean_metrics
 from griha.models.depth_infer import DepthPredictor
 from griha.runrecord import git_commit
+from griha.synth.provenance import describe
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -111,9 +112,11 @@ def main(argv: list[str] | None = None) -> int:
     predictor = DepthPredictor.from_weights(args.weights)
     rows: list[dict] = []
     t0 = time.time()
+    folders = set()
     for preset in args.presets:
         ds = CaptureDepthDataset(args.synth_root, presets=[preset], split=args.split,
                                  max_frames=args.max_frames)
+        folders |= {item[0].root for item in ds.items}
         rows += evaluate(predictor, ds, f"synth-{preset}-{args.split}")
         print(f"{preset}: {len(ds)} images", file=sys.stderr)
     if not args.no_sevenscenes:
@@ -124,7 +127,7 @@ def main(argv: list[str] | None = None) -> int:
     header = (f"commit {git_commit()}, weights {Path(weights).name} "
               f"(input {predictor.image_size[0]}x{predictor.image_size[1]}), "
               f"command: python eval/depth.py {' '.join(sys.argv[1:] if argv is None else argv)}, "
-              f"{time.time() - t0:.0f} s")
+              f"{time.time() - t0:.0f} s. {describe(sorted(folders))}")
     write_tables(summary, rows, args.out, args.tag, header)
     for r in summary:
         print({k: (round(v, 4) if isinstance(v, float) else v) for k, v in r.items()})

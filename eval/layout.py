@@ -110,6 +110,7 @@ def main() -> int:
     from griha.data.layout import find_captures
     from griha.models.layout_infer import LayoutPredictor
     from griha.runrecord import git_commit
+    from griha.synth.provenance import describe
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--weights", nargs="+", default=["rgb=default"],
@@ -128,6 +129,7 @@ def main() -> int:
     all_rows, table = [], []
     runs = [(f"{name}" if src == "head" else f"{name} (type from maps)", path, src)
             for name, path in _parse_weights(args.weights) for src in args.type_source]
+    folders: set[str] = set()
     for name, path, src in runs:
         predictor = LayoutPredictor.from_weights(path, use_room_type_head=src == "head")
         if args.input_size:
@@ -140,6 +142,7 @@ def main() -> int:
                 return 2
             t0 = time.time()
             rows = evaluate(predictor, caps, args.limit)
+            folders.update(str(c) for c in caps)
             for r in rows:
                 r.update(model=name, preset=preset)
             all_rows += rows
@@ -157,7 +160,7 @@ def main() -> int:
         f"# Layout network on `{args.roots}/<preset>/{args.split}`",
         "",
         f"Command: `python eval/layout.py {' '.join(sys.argv[1:])}`  ",
-        f"Commit: `{commit}`",
+        f"Commit: `{commit}`. {describe(sorted(folders))}",
         "",
         "Errors in percent (LSUN toolkit definitions, `griha.metrics.layout`); room-type "
         "accuracy over frames whose true layout LSUN can express.",

@@ -25,6 +25,7 @@ import numpy as np
 def main() -> int:
     from griha.data.layout import find_captures
     from griha.runrecord import git_commit
+    from griha.synth.provenance import describe
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--roots", default="data/generated/synth")
@@ -34,9 +35,11 @@ def main() -> int:
     args = parser.parse_args()
     griha = [sys.executable, "-m", "griha.cli"]
     rows = []
+    folders = []
     with tempfile.TemporaryDirectory() as tmp:
         for preset in args.presets:
             for cap in find_captures([str(Path(args.roots) / preset)], args.split):
+                folders.append(cap)
                 for source in ("oracle", "model"):
                     out = Path(tmp) / preset / cap.name / source
                     subprocess.run(griha + ["plan", str(cap), "--out", str(out), "--layout", source,
@@ -58,7 +61,8 @@ def main() -> int:
     lines = [
         f"# Plan error with the layout network vs oracle layouts (`{args.roots}`, {args.split})",
         "", f"Command: `python eval/layout_plan_check.py {' '.join(sys.argv[1:])}`  ",
-        f"Commit: `{git_commit()}`; `griha plan --depth oracle --doors oracle`, default method.",
+        f"Commit: `{git_commit()}`; `griha plan --depth oracle --doors oracle`, default method. "
+        f"{describe(folders)}",
         "", "| preset | captures | area MAPE % (oracle layout) | area MAPE % (model layout) "
         "| aspect MAPE % (oracle) | aspect MAPE % (model) |",
         "| --- | ---: | ---: | ---: | ---: | ---: |",

@@ -99,6 +99,7 @@ def main(argv: list[str] | None = None) -> int:
     from griha.pipeline import PlanOptions, make_plan, stage1_key
     from griha.runrecord import git_commit
     from griha.synth.capture import with_true_poses
+    from griha.synth.provenance import describe
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--roots", type=Path, default=Path("data/generated/synth"))
@@ -119,12 +120,14 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.time()
     weights = {"layout": args.layout_weights} if args.layout_weights else None
     rows = []
+    folders: list[Path] = []
     for preset in args.presets:
         caps = collect(args.roots, args.splits, args.limit, args.bench, preset)
         if not caps:
             print(f"eval/model_plans.py: no captures for {preset} under {args.roots}",
                   file=sys.stderr)
             return 2
+        folders += [c for _, c in caps]
         for source, cap_dir in tqdm(caps, desc=preset):
             capture = read_capture(cap_dir, check_files=False)
             truth = (with_true_poses(capture) if args.poses == "true"
@@ -170,7 +173,8 @@ def main(argv: list[str] | None = None) -> int:
         + ("**true poses** (from `synth.json`), " if args.poses == "true" else "")
         + "area and aspect MAPE by the contract's metric (`griha score`). Captures: splits "
         f"{', '.join(args.splits)} (at most {args.limit} each)"
-        + (" and the cached benchmark floors" if args.bench else "") + ".",
+        + (" and the cached benchmark floors" if args.bench else "") + ". "
+        + describe(folders),
         "",
         "Floor height error: per room, the floor calibration's offset minus the mean vertical "
         "drift of its photos' poses (from `synth.json`; positive: rooms shrunk), mean over "

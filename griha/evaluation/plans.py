@@ -75,14 +75,19 @@ def setting_tag(s: PlanSetting) -> str:
 
 def bench_capture(cache_dir: str | Path, preset: str, seed: int, *, device: str | None,
                   pose_noise: bool, clutter: str | None, width: int, height: int) -> Path:
-    """Path of a cached benchmark capture, synthesised first when missing."""
+    """Path of a cached benchmark capture, synthesised when missing or stale.
+
+    Stale: drawn by an earlier renderer (:mod:`griha.synth.provenance`).
+    """
     from griha.synth.capture import SynthOptions, synthesize_capture
     from griha.synth.poses import PoseNoise
+    from griha.synth.provenance import is_current
 
     dev = (device or "seeded").replace(" ", "-")
     name = f"{preset}_{seed}_{dev}_{'noise' if pose_noise else 'exact'}_{clutter or 'default'}"
     root = Path(cache_dir) / f"{width}x{height}" / name
-    if not (root / "capture.json").is_file():
+    if not (root / "capture.json").is_file() or not is_current(root):
+        # (an earlier renderer's floor is drawn again: numbers compare only within a renderer)
         # Parallel sweep jobs may ask for the same floor: each renders into its own folder and
         # the first to finish renames it into place (a rename is atomic on one file system).
         tmp = root.with_name(f"{root.name}.tmp-{os.getpid()}")
@@ -96,7 +101,7 @@ def bench_capture(cache_dir: str | Path, preset: str, seed: int, *, device: str 
         try:
             tmp.rename(root)
         except OSError:  # another job won the race (or a stale folder is in the way)
-            if not (root / "capture.json").is_file():
+            if not (root / "capture.json").is_file() or not is_current(root):
                 shutil.rmtree(root, ignore_errors=True)
                 tmp.rename(root)
         shutil.rmtree(tmp, ignore_errors=True)

@@ -288,8 +288,11 @@ def _write_record(out: Path, options: SynthOptions, clutter: str, device: str,
     opts["preset_params"] = asdict(preset)
     opts["clutter"] = clutter
     opts["device"] = device
+    from griha.synth.provenance import renderer_fingerprint
+
     record = {
         "generator": "griha.synth",
+        "renderer": renderer_fingerprint(),
         "options": opts,
         "session": {"yaw_rad": session.yaw, "origin_building": session.origin.tolist(),
                     "note": "p_world = Ry(yaw) @ (p_building - origin)"},  # fmt: skip

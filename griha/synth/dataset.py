@@ -20,7 +20,7 @@ room type) are derived from the exact ``layout/`` label maps by ``griha.data.lay
 Splits are by floor: a floor belongs to exactly one split. A floor's seed is drawn from
 ``(seed, preset, split, index)``, so every floor is reproducible on its own and adding floors to
 one split leaves the others unchanged. An existing complete floor is kept (resumable runs)
-unless ``overwrite`` is set.
+unless ``overwrite`` is set or an earlier renderer drew it (:mod:`griha.synth.provenance`).
 """
 
 from __future__ import annotations
@@ -39,6 +39,7 @@ from griha.io import CaptureError, read_capture
 from griha.synth.capture import SynthOptions, synthesize_capture
 from griha.synth.poses import PoseNoise
 from griha.synth.presets import PRESETS
+from griha.synth.provenance import is_current
 
 __all__ = ["DatasetSpec", "floor_seed", "make_dataset", "export_yolo", "export_coco"]
 
@@ -181,7 +182,9 @@ def make_dataset(spec: DatasetSpec, progress: Callable | None = None) -> dict:
             fid = f"{spec.preset}-{split}-{i:04d}"
             folder = split_dir / fid
             seed_i = floor_seed(spec.seed, spec.preset, split, i)
-            skipped = folder.is_dir() and _complete(folder) and not spec.overwrite
+            # kept only when complete and drawn by this checkout's renderer
+            skipped = (folder.is_dir() and _complete(folder) and is_current(folder)
+                       and not spec.overwrite)
             if not skipped:
                 if folder.exists():
                     shutil.rmtree(folder)

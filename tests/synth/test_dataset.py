@@ -59,6 +59,20 @@ def test_make_dataset_exports(tmp_path):
     before = (root / "train" / "offices-train-0000" / "capture.json").stat().st_mtime_ns
     assert make_dataset(spec) == manifest
     assert (root / "train" / "offices-train-0000" / "capture.json").stat().st_mtime_ns == before
+    # A floor that an earlier renderer drew is drawn again (the kept one is left alone).
+    from griha.synth.provenance import describe, is_current, renderer_fingerprint
+
+    stale = root / "val" / "offices-val-0000"
+    record = json.loads((stale / "synth.json").read_text())
+    assert record["renderer"] == renderer_fingerprint() and is_current(stale)
+    record["renderer"] = "0123456789ab"
+    (stale / "synth.json").write_text(json.dumps(record))
+    assert not is_current(stale)
+    assert "1 of 2 captures are not by this checkout's renderer" in describe(
+        [stale, root / "train" / "offices-train-0000"])
+    assert make_dataset(spec) == manifest
+    assert is_current(stale)
+    assert (root / "train" / "offices-train-0000" / "capture.json").stat().st_mtime_ns == before
 
 
 def test_hydra_entry_point(tmp_path):
