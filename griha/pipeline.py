@@ -299,8 +299,9 @@ class PlanOptions:
             wall-floor boundary (a wide photo, or one close to a wall, that cuts off the
             wall's foot) take their wall points from the ceiling boundary at the room's
             ceiling height (measured from its photos' floor/ceiling pairs): ``"photos"``
-            (default) only in photos that give no wall segment from their floor (otherwise
-            skipped), ``"columns"`` in every photo, ``"off"``. On 16:9 crops of 6 test
+            only in photos that give no wall segment from their floor (otherwise skipped),
+            ``"columns"`` in every photo, ``"off"``. None: ``"columns"`` for model layouts
+            (with ``ceiling_refine``, see there), ``"photos"`` for true ones. On 16:9 crops of 6 test
             captures with true layouts (``eval/capture_variants.py``) ``"photos"`` took area
             MAPE from 12.5 % with 2 rooms unsolved to 4.1 % with none (``"columns"``: 4.4
             %, a one-off run); with the layout network it changed nothing there (15.8 %;
@@ -311,9 +312,9 @@ class PlanOptions:
             % area, classrooms / offices / labs, ``results/model_plans_ceiling_bench.md``),
             and with true layouts too (2.11 / 1.71 / 2.06 -> 2.29 / 1.66 / 2.53 %,
             one-off). ``"photos"`` changed nothing on the benchmark floors (no photo there
-            lacks floor entirely).
-        ceiling_refine: floor-plane with ``ceiling_rescue`` and the floor calibration (off by
-            default): passes after the calibration, with the calibrated camera heights, in
+            lacks floor entirely). These numbers predate 2026-12-17; see ``ceiling_refine``.
+        ceiling_refine: floor-plane with ``ceiling_rescue`` and the floor calibration: passes
+            after the calibration, with the calibrated camera heights, in
             which the room's ceiling height is measured again and every column that shows
             the wall-ceiling boundary takes its wall from it (a learned wall-ceiling boundary
             is several times more precise than the wall-floor one), then the floor is
@@ -325,7 +326,18 @@ class PlanOptions:
             ``results/model_plans_ceiling*.md``. The reason: the ceiling height measured from
             floor/ceiling pairs is biased low where furniture hides most wall feet (0.1 m in
             labs after the calibration, 0.3 m before) and moves with the camera heights, so
-            walls taken from the ceiling inherit a room-wide scale error.
+            walls taken from the ceiling inherit a room-wide scale error. None (default): on
+            for model layouts, off for true ones. Measured again on 2026-12-17 with the back
+            end of that date and the renders of a fresh clone (``python eval/model_plans.py
+            --splits train val --limit 20 --bench data/generated/bench/320x240 --variant
+            default --variant refine:ceiling_refine=true,ceiling_fill=columns``,
+            ``results/model_plans_ceiling_refine_today.md``), on the selection set (train and
+            val splits, 25 captures per preset) area MAPE 5.20 / 4.37 / 7.33 -> 4.85 / 4.39 /
+            6.36 % and aspect 2.38 / 1.55 / 2.79 -> 2.35 / 1.48 / 1.96 % (classrooms /
+            offices / labs); reported, the benchmark floors: 5.70 / 4.41 / 7.46 -> 5.16 /
+            4.71 / 6.57 % area, 2.10 / 2.26 / 2.96 -> 2.10 / 2.17 / 2.81 % aspect. With the
+            true poses, the true ceiling heights would take the labs train split from 5.65 to
+            3.04 % (a one-off upper bound): the measured height is what is left to improve.
         ceiling_passes: ``ceiling_refine``: passes in all, the first one included (each
             later one re-measures the ceiling height with the heights the one before
             calibrated).
@@ -397,8 +409,8 @@ class PlanOptions:
     ceiling_rescue: bool | None = None
     ceiling_tolerance: float = 0.05
     ceiling_pull_in: float | None = None
-    ceiling_fill: Literal["off", "photos", "columns"] = "photos"
-    ceiling_refine: bool = False
+    ceiling_fill: Literal["off", "photos", "columns"] | None = None
+    ceiling_refine: bool | None = None
     ceiling_passes: int = 2
     ceiling_level: bool = True
     ceiling_sigma: float = 0.015
@@ -426,6 +438,10 @@ class PlanOptions:
             if self.wall_support is None else self.wall_support,
             ceiling_rescue=(layout == "model") if self.ceiling_rescue is None
             else self.ceiling_rescue,
+            ceiling_refine=(layout == "model") if self.ceiling_refine is None
+            else self.ceiling_refine,
+            ceiling_fill=("columns" if layout == "model" else "photos")
+            if self.ceiling_fill is None else self.ceiling_fill,
             ceiling_photo_sigma=(0.1 if layout == "model" else 0.0)
             if self.ceiling_photo_sigma is None else self.ceiling_photo_sigma,
             floor_tilt=(layout != "model") if self.floor_tilt is None else self.floor_tilt,

@@ -438,7 +438,10 @@ def test_ceiling_refine_keeps_exact_inputs_exact(square, tmp_path):
     a = runs[True].plan.room("room").polygon
     b = runs[False].plan.room("room").polygon
     assert np.abs(a - b).max() < 0.03
-    assert PlanOptions().resolved("floorplane", "model").ceiling_refine is False
+    model = PlanOptions().resolved("floorplane", "model")
+    assert model.ceiling_refine is True and model.ceiling_fill == "columns"
+    oracle = PlanOptions().resolved("floorplane", "oracle")
+    assert oracle.ceiling_refine is False and oracle.ceiling_fill == "photos"
 
 
 def test_column_fill_on_trusted_labels_adds_ceiling_points_on_the_walls(tmp_path):
