@@ -18,10 +18,11 @@ its ray to the ceiling's distance (:func:`rescue_hidden_floor`).
 
 Where a photo shows a wall's top edge but not its foot (a wide photo, or one taken close to a
 wall), :func:`fill_from_ceiling` takes the wall from the ceiling boundary alone, at the room's
-``T`` (``PlanOptions.ceiling_fill``). ``PlanOptions.ceiling_refine`` (off by default) runs
-passes after the floor calibration in which every column that shows the ceiling boundary takes
-its wall from it; it depends on ``T``, which the pairs measure too low where furniture hides
-most of a room's wall feet (on the synthetic labs, 0.1-0.3 m, and so walls 5-15 % too close).
+``T`` (``PlanOptions.ceiling_fill``). ``PlanOptions.ceiling_refine`` (on by default for learned
+layouts since 2026-12-17) runs passes after the floor calibration in which every column that
+shows the ceiling boundary takes its wall from it; it depends on ``T``, which the pairs measure
+too low where furniture hides most of a room's wall feet (on the synthetic labs, 0.1-0.3 m
+before the calibration, and so walls 5-15 % too close).
 
 Vertical drift of the poses shifts each camera's ``h``; ``T`` measured from the same drifted
 heights absorbs it, so a rescued point is scaled by drift like a floor point is (to first order,
