@@ -301,8 +301,8 @@ class PlanOptions:
             ceiling height (measured from its photos' floor/ceiling pairs): ``"photos"``
             only in photos that give no wall segment from their floor (otherwise skipped),
             ``"columns"`` in every photo, ``"off"``. None: ``"columns"`` for model layouts
-            (with ``ceiling_refine``, see there), ``"photos"`` for true ones. On 16:9 crops of 6 test
-            captures with true layouts (``eval/capture_variants.py``) ``"photos"`` took area
+            (with ``ceiling_refine``, see there), ``"photos"`` for true ones. On 16:9 crops of
+            6 test captures with true layouts (``eval/capture_variants.py``) ``"photos"`` took area
             MAPE from 12.5 % with 2 rooms unsolved to 4.1 % with none (``"columns"``: 4.4
             %, a one-off run); with the layout network it changed nothing there (15.8 %;
             ``"columns"`` 14.5 %, one-off). ``"columns"`` depends on the room's ceiling

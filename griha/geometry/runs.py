@@ -129,21 +129,23 @@ def _dp_runs(m: NDArray[np.float64], w: NDArray[np.float64], penalty: float):
         cum.append((np.concatenate([[0], np.cumsum(w)]),
                     np.concatenate([[0], np.cumsum(w * z)]),
                     np.concatenate([[0], np.cumsum(w * z * z)])))
+    # every run's cost at once: [axis, j, i] for the run of points i..j-1 (used where i < j)
+    costs = []
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for W0, W1, W2 in cum:
+            sw = W0[:, None] - W0[None, :]
+            sz = W1[:, None] - W1[None, :]
+            costs.append(np.maximum((W2[:, None] - W2[None, :]) - sz * sz / sw, 0.0))
+    cost = np.stack(costs)  # (2, n + 1, n + 1)
     best = np.full(n + 1, np.inf)
     best[0] = 0.0
     arg = np.zeros((n + 1, 2), dtype=np.int64)  # (start, axis) of the last run ending at j
     for j in range(1, n + 1):
-        i = np.arange(j)
-        cand = []
-        for W0, W1, W2 in cum:
-            sw = W0[j] - W0[i]
-            sz = W1[j] - W1[i]
-            cost = (W2[j] - W2[i]) - sz * sz / sw
-            cand.append(best[i] + np.maximum(cost, 0.0) + penalty)
-        cand = np.stack(cand)  # (2, j)
-        k = np.unravel_index(np.argmin(cand), cand.shape)
-        best[j] = cand[k]
-        arg[j] = (k[1], k[0])
+        cand = best[:j] + cost[:, j, :j] + penalty  # (2, j)
+        k = int(np.argmin(cand))
+        axis, start = divmod(k, j)
+        best[j] = cand[axis, start]
+        arg[j] = (start, axis)
     runs = []
     j = n
     while j > 0:
