@@ -21,7 +21,7 @@ Nothing here reads ``sys.argv``; the CLI is :mod:`griha.commands.plan`.
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Literal
@@ -473,6 +473,10 @@ class Inputs:
             before reusing them; None for inputs made by :func:`load_inputs` directly.
         warnings: what stage 1 found wrong with the photos (:func:`check_exposure`; frames
             naming one image file).
+        derived: what the geometry extracted from each label map (boundary pixels, wall-wall
+            edges), kept per ``(frame id, what)`` with the map it came from, so that later
+            passes and plans from the same inputs do not scan full-size maps again
+            (:func:`_from_layout`).
     """
 
     layouts: dict[str, NDArray[np.uint8]]
@@ -486,6 +490,25 @@ class Inputs:
     images: dict[str, NDArray[np.uint8]] = field(default_factory=dict)
     stage1_key: tuple | None = None
     warnings: list[str] = field(default_factory=list)
+    derived: dict[tuple[str, str], tuple[NDArray[np.uint8], Any]] = field(
+        default_factory=dict, repr=False)
+
+
+def _from_layout(inputs: Inputs, fid: str, what: str, fn: Callable[[NDArray[np.uint8]], Any]):
+    """``fn(inputs.layouts[fid])``, computed once per label map (a copy is returned).
+
+    The result is kept in ``inputs.derived`` with the map it came from and recomputed when
+    ``inputs.layouts[fid]`` is another array. ``fn`` returns an array or a dict of arrays.
+    """
+    lab = inputs.layouts[fid]
+    hit = inputs.derived.get((fid, what))
+    if hit is None or hit[0] is not lab:
+        hit = (lab, fn(lab))
+        inputs.derived[(fid, what)] = hit
+    value = hit[1]
+    if isinstance(value, dict):
+        return {k: np.array(v, copy=True) for k, v in value.items()}
+    return np.array(value, copy=True)
 
 
 def stage1_key(method: str, depth: str, layout: str, doors: str, opts: PlanOptions,
@@ -946,7 +969,8 @@ def observe_frames(
                     f"{f.id}: camera at y = {t[1]:.2f} m is not above the floor (floor_y "
                     f"{floor_y:.2f} m in capture.json, y up): no ray of it meets the floor")
             parts = []
-            for label, uv in floor_boundary_pixels(lab, "vertical").items():
+            for label, uv in _from_layout(inputs, f.id, "floor_pixels", lambda m:
+                                          floor_boundary_pixels(m, "vertical")).items():
                 xy, ok = intersect_floor(uv, K, t, q, floor_y)
                 parts.append(xy[ok])
                 seg = segment_from_points(f.id, label, xy[ok], cam,
@@ -956,7 +980,7 @@ def observe_frames(
             o.points = np.concatenate(parts) if parts else np.zeros((0, 2))
             # the corner rays serve the walls of re-split (learned) layouts, and with true
             # layouts only a side that no photo shows the foot of (solve_rooms)
-            for uv in (wall_wall_edges(lab).values()
+            for uv in (_from_layout(inputs, f.id, "wall_wall", wall_wall_edges).values()
                        if options.corner_rays else ()):
                 d = vertical_edge_direction(uv, K, q)
                 if d is not None:
@@ -1034,7 +1058,7 @@ def _boundary_plan_points(o: FrameObservation, inputs: Inputs, max_points: int =
     f = o.frame
     K, t, q = f.intrinsics.K, f.pose.t, f.pose.q
     cam = np.array([t[0], -t[2]])
-    uv = floor_upper_boundary(inputs.layouts[f.id])
+    uv = _from_layout(inputs, f.id, "floor_top", floor_upper_boundary)
     step = max(1, -(-len(uv) // max_points))  # ceil: wider photos are thinned
     uv = uv[::step]
     xy, ok = intersect_floor(uv, K, t, q, float(t[1]) - o.height)
@@ -1076,7 +1100,7 @@ def _room_ceilings(
         per_room.setdefault(f.room, [])
         if o.height is None:
             continue
-        uv = ceiling_lower_boundary(inputs.layouts[fid])
+        uv = _from_layout(inputs, fid, "ceiling_bottom", ceiling_lower_boundary)
         cxy, ok = intersect_unit_ceiling(uv, f.intrinsics.K, f.pose.t, f.pose.q)
         ceiling[fid] = (uv[ok], cxy[ok])
         xy = floor_points[fid]

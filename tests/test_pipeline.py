@@ -517,3 +517,23 @@ def test_shared_image_files_are_warned_and_all_blank_photos_refused(tmp_path, mo
     monkeypatch.setattr(pipeline, "_predictor", lambda kind, path=None: Layouts())
     with pytest.raises(PipelineError, match="no photo has any layout label.*the photo is blank"):
         make_plan(read_capture(root), layout="model", doors="none")
+
+
+def test_label_map_extractions_are_kept_per_map_and_returned_as_copies():
+    from griha.pipeline import Inputs, _from_layout
+
+    lab = np.ones((4, 6), np.uint8)
+    inputs = Inputs({"f0": lab}, {}, {}, None, "capture", {})
+    calls = []
+
+    def extract(m):
+        calls.append(m)
+        return {"a": np.arange(3.0)}
+
+    first = _from_layout(inputs, "f0", "x", extract)
+    first["a"][0] = 99.0  # the caller's copy, not the kept value
+    assert _from_layout(inputs, "f0", "x", extract)["a"].tolist() == [0.0, 1.0, 2.0]
+    assert len(calls) == 1
+    inputs.layouts["f0"] = lab.copy()  # another map under the same frame: extracted again
+    _from_layout(inputs, "f0", "x", extract)
+    assert len(calls) == 2
