@@ -39,6 +39,7 @@ from griha.synth.materials import MaterialLibrary, PhotoBank
 from griha.synth.poses import PoseNoise, SessionFrame, drift_poses, quaternion
 from griha.synth.presets import CLUTTER_LEVELS, Preset, get_preset
 from griha.synth.protocol import View, plan_room_views
+from griha.synth.provenance import renderer_fingerprint
 from griha.synth.render import render_view
 
 __all__ = ["SynthOptions", "synthesize_capture", "read_true_poses", "with_true_poses", "STREAMS",
@@ -288,8 +289,6 @@ def _write_record(out: Path, options: SynthOptions, clutter: str, device: str,
     opts["preset_params"] = asdict(preset)
     opts["clutter"] = clutter
     opts["device"] = device
-    from griha.synth.provenance import renderer_fingerprint
-
     record = {
         "generator": "griha.synth",
         "renderer": renderer_fingerprint(),
