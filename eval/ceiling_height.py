@@ -10,10 +10,11 @@ Per room, this compares ``T`` measured from the layout network's maps (``make_pl
 ``layout="model"``, the capture's depth, no doors) against ``T`` measured the same way from the
 true layouts and the true poses of ``synth.json`` (exact up to pixel edges), for:
 
-- ``capture heights``: the default run, pairs made with the capture's (drifting) camera heights,
-  before the floor calibration;
-- ``calibrated heights``: ``ceiling_refine=True, ceiling_passes=2``, where the second pass
-  measures ``T`` again with the heights the floor calibration fixed.
+- ``capture heights``: ``ceiling_refine=False``, pairs made with the capture's (drifting)
+  camera heights, before the floor calibration;
+- ``calibrated heights``: ``ceiling_refine=True, ceiling_passes=2`` (the default for learned
+  layouts since 2026-12-17), where the second pass measures ``T`` again with the heights the
+  floor calibration fixed.
 
 A ``T`` too low by ``e`` puts walls taken from the ceiling ``e / (T - h)`` too close (with
 1.7 m of ceiling above the camera, 0.1 m is 6 %). Writes ``<out>.csv`` (one row per room and
@@ -33,7 +34,7 @@ from pathlib import Path
 import numpy as np
 
 VARIANTS = {
-    "capture heights": {},
+    "capture heights": {"ceiling_refine": False},  # explicit: refine is on by default
     "calibrated heights": {"ceiling_refine": True, "ceiling_passes": 2},
 }
 

@@ -45,6 +45,7 @@ from griha.geometry.ceiling import (
     photo_ceiling_height,
     rescue_hidden_floor,
     room_ceiling_height,
+    storey_ceiling_heights,
 )
 from griha.geometry.corners import CornerEstimate, corner_from_boundary
 from griha.geometry.doors import (
@@ -361,6 +362,21 @@ class PlanOptions:
             ``s8`` rows are ``ceiling_sigma`` 0.04 / 0.08). Office photos
             rarely show the ceiling, so little changes there. With true layouts see
             ``floor_tilt``.
+        ceiling_storey: floor-plane, where the room's ceiling height is measured
+            (``ceiling_rescue``, ``ceiling_fill``, ``ceiling_refine``): a room whose
+            floor/ceiling pairs put its
+            ceiling more than this many metres below the median of the storey's measured rooms
+            (three or more) takes that median
+            (:func:`~griha.geometry.ceiling.storey_ceiling_heights`); furniture that hides most
+            of a room's wall feet measures it too low, never too high (the synthetic world's
+            rooms share one ceiling). None (default): each room keeps its own. Measured on
+            the selection set (``python eval/model_plans.py --splits train val --limit 20
+            --variant default --variant storey10:ceiling_storey=0.1 --variant
+            storey05:ceiling_storey=0.05``, ``results/model_plans_ceiling_storey.md``, 25
+            captures per preset, layout stage 8): area MAPE 5.00 / 4.04 / 6.03 -> 5.34 /
+            4.03 / 5.66 % with 0.1 (classrooms / offices / labs; 0.05: 5.32 / 4.03 / 5.72),
+            although the rooms' measured heights got closer to the truth (labs train, 10
+            captures: mean absolute error 0.100 -> 0.068 m, a one-off): mixed, so off.
         ceiling_sigma: ``ceiling_level``: metres, the scatter of the rooms' ceiling heights
             about the storey's (the synthetic world's rooms differ by up to 2 cm); it does not
             average over a room's photos.
@@ -413,6 +429,7 @@ class PlanOptions:
     ceiling_refine: bool | None = None
     ceiling_passes: int = 2
     ceiling_level: bool = True
+    ceiling_storey: float | None = None
     ceiling_sigma: float = 0.015
     ceiling_tilt: float = 0.005
     ceiling_photo_sigma: float | None = None
@@ -1014,7 +1031,8 @@ def observe_frames(
         obs[f.id] = o
     own_pairs = None  # pairs of the photos' own wall-floor boundaries (before fill or rescue)
     if method == "floorplane" and options.ceiling_level and options.floor == "calibrate":
-        own_pairs = _room_ceilings(obs, inputs, {fid: o.points for fid, o in obs.items()})
+        own_pairs = _room_ceilings(obs, inputs, {fid: o.points for fid, o in obs.items()},
+                                   storey=options.ceiling_storey)
         for fid, u in own_pairs[1].items():
             o = obs[fid]
             t = o.frame.pose.t
@@ -1028,7 +1046,8 @@ def observe_frames(
             ceilings = _rescue_hidden_floor(obs, polys, inputs,
                                             -1.0 if ceiling_walls else options.ceiling_tolerance,
                                             fill=options.ceiling_fill,
-                                            pull_in=options.ceiling_pull_in)
+                                            pull_in=options.ceiling_pull_in,
+                                            storey=options.ceiling_storey)
             for room, height in ceilings.items():
                 if height is None:
                     first = next(o for o in obs.values() if o.frame.room == room)
@@ -1077,6 +1096,7 @@ def _point_sigma(xy: NDArray[np.float64], cam: NDArray[np.float64]) -> NDArray[n
 
 def _room_ceilings(
     obs: dict[str, FrameObservation], inputs: Inputs, floor_points: dict[str, NDArray],
+    *, storey: float | None = None,
 ) -> tuple[dict[str, tuple[NDArray, NDArray]], dict[str, NDArray], dict[str, float | None]]:
     """Each photo's wall-ceiling boundary and each room's ceiling height from the pairs.
 
@@ -1084,6 +1104,7 @@ def _room_ceilings(
         obs: stage 2's floor-plane observations (photos without ``height`` are left out).
         inputs: the layouts.
         floor_points: frame id -> (N, 2) the photo's floor boundary in the plan, metres.
+        storey: ``PlanOptions.ceiling_storey`` (None: each room's own height).
 
     Returns:
         ``(ceiling, unit, heights)``: frame id -> ``(uv, xy)`` of its wall-ceiling boundary
@@ -1112,6 +1133,8 @@ def _room_ceilings(
             per_room[f.room].append(o.height + np.linalg.norm(xy - cam, axis=1) / unit[fid])
     heights = {room: room_ceiling_height(np.concatenate(v)) if v else None
                for room, v in per_room.items()}
+    if storey is not None:
+        heights = storey_ceiling_heights(heights, storey)
     return ceiling, unit, heights
 
 
@@ -1125,6 +1148,7 @@ def _walls_from_ceiling_only(o: FrameObservation) -> None:
 def _rescue_hidden_floor(
     obs: dict[str, FrameObservation], polys: dict, inputs: Inputs, tolerance: float,
     *, fill: Literal["off", "photos", "columns"] = "photos", pull_in: float | None = None,
+    storey: float | None = None,
 ) -> dict[str, float | None]:
     """Move floor points hidden by furniture out to the wall the ceiling shows (in place).
 
@@ -1137,7 +1161,8 @@ def _rescue_hidden_floor(
     height above its floor (metres; None when too few pairs), see
     :mod:`griha.geometry.ceiling`.
     """
-    ceiling, unit, heights = _room_ceilings(obs, inputs, {fid: p[0] for fid, p in polys.items()})
+    ceiling, unit, heights = _room_ceilings(obs, inputs, {fid: p[0] for fid, p in polys.items()},
+                                            storey=storey)
     for fid, (_, cxy) in ceiling.items():
         o = obs[fid]
         height = o.ceiling_height = heights[o.frame.room]
@@ -1176,7 +1201,8 @@ def _fill_labels_from_ceiling(
                                                 if o.height is not None):
         return  # nothing to fill: skip the ceiling boundaries of every photo
     ceiling, _, heights = pairs or _room_ceilings(obs, inputs,
-                                                  {fid: o.points for fid, o in obs.items()})
+                                                  {fid: o.points for fid, o in obs.items()},
+                                                  storey=options.ceiling_storey)
     for fid, (uv, cxy) in ceiling.items():
         o = obs[fid]
         f = o.frame

@@ -48,6 +48,7 @@ __all__ = [
     "intersect_unit_ceiling",
     "pair_by_azimuth",
     "room_ceiling_height",
+    "storey_ceiling_heights",
     "photo_ceiling_height",
     "rescue_hidden_floor",
     "fill_from_ceiling",
@@ -186,6 +187,36 @@ def room_ceiling_height(
     centre = 0.5 * (edges[k] + edges[k + 1])
     near = np.abs(h - centre) <= 0.5 * smooth * bin_m  # the mode's window, refined by its mean
     return round(float(h[near].mean()), 6)
+
+
+def storey_ceiling_heights(
+    heights: dict[str, float | None], drop: float, *, min_rooms: int = 3,
+) -> dict[str, float | None]:
+    """Rooms that measure their ceiling far below the storey's take the storey's height.
+
+    Furniture that hides most of a room's wall feet makes its floor/ceiling pairs measure the
+    ceiling too low (:func:`room_ceiling_height`), never too high, and the rooms of one storey
+    mostly share one ceiling height. A room measured more than ``drop`` below the median of the
+    measured rooms is given that median; rooms measured higher keep theirs (a higher ceiling is
+    as likely real as an error). Fewer than ``min_rooms`` measured rooms: unchanged.
+
+    Args:
+        heights: room -> ceiling height above its floor (metres; None: not measured).
+        drop: metres below the storey's median beyond which a room takes the median.
+        min_rooms: measured rooms needed for a storey median.
+
+    Returns:
+        room -> ceiling height (metres; None stays None).
+
+    >>> storey_ceiling_heights({"a": 3.0, "b": 3.02, "c": 2.7, "d": 3.3, "e": None}, 0.1)
+    {'a': 3.0, 'b': 3.02, 'c': 3.01, 'd': 3.3, 'e': None}
+    """
+    measured = [h for h in heights.values() if h is not None]
+    if len(measured) < min_rooms:
+        return dict(heights)
+    median = float(np.median(measured))
+    return {room: (median if h is not None and median - h > drop else h)
+            for room, h in heights.items()}
 
 
 def rescue_hidden_floor(

@@ -13,6 +13,7 @@ from griha.geometry.ceiling import (
     photo_ceiling_height,
     rescue_hidden_floor,
     room_ceiling_height,
+    storey_ceiling_heights,
 )
 from griha.geometry.projection import intersect_floor
 from griha.geometry.raycast import render_room
@@ -110,6 +111,16 @@ def test_ceiling_height_needs_enough_pairs_and_lengths_must_match():
     assert room_ceiling_height([np.nan] * 40) is None
     with pytest.raises(ValueError, match="3 floor points but 2 ceiling distances"):
         rescue_hidden_floor([0, 0], np.ones((3, 2)), [1.0, 1.0], 1.5, 2.9)
+
+
+def test_a_room_measured_far_below_the_storey_takes_the_storeys_ceiling():
+    heights = {"a": 3.0, "b": 3.04, "c": 2.98, "d": 2.8, "e": 3.5, "f": None}
+    # median of the five measured rooms 3.0: d is 0.2 m below it, e above (kept), f unmeasured
+    assert storey_ceiling_heights(heights, 0.1) == {
+        "a": 3.0, "b": 3.04, "c": 2.98, "d": 3.0, "e": 3.5, "f": None}
+    assert storey_ceiling_heights(heights, 0.25) == heights  # nobody that far below
+    two = {"a": 3.0, "b": 2.5, "c": None}  # two measured rooms are no storey
+    assert storey_ceiling_heights(two, 0.1) == two
 
 
 def test_a_photo_without_ceiling_pairs_nothing():
