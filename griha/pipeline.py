@@ -377,6 +377,9 @@ class PlanOptions:
             4.03 / 5.66 % with 0.1 (classrooms / offices / labs; 0.05: 5.32 / 4.03 / 5.72),
             although the rooms' measured heights got closer to the truth (labs train, 10
             captures: mean absolute error 0.100 -> 0.068 m, a one-off): mixed, so off.
+        ceiling_quantile: floor-plane, where the room's ceiling height is measured: that
+            quantile of the room's floor/ceiling pairs instead of their mode
+            (:func:`~griha.geometry.ceiling.room_ceiling_height`). None (default): the mode.
         ceiling_sigma: ``ceiling_level``: metres, the scatter of the rooms' ceiling heights
             about the storey's (the synthetic world's rooms differ by up to 2 cm); it does not
             average over a room's photos.
@@ -430,6 +433,7 @@ class PlanOptions:
     ceiling_passes: int = 2
     ceiling_level: bool = True
     ceiling_storey: float | None = None
+    ceiling_quantile: float | None = None
     ceiling_sigma: float = 0.015
     ceiling_tilt: float = 0.005
     ceiling_photo_sigma: float | None = None
@@ -1032,7 +1036,8 @@ def observe_frames(
     own_pairs = None  # pairs of the photos' own wall-floor boundaries (before fill or rescue)
     if method == "floorplane" and options.ceiling_level and options.floor == "calibrate":
         own_pairs = _room_ceilings(obs, inputs, {fid: o.points for fid, o in obs.items()},
-                                   storey=options.ceiling_storey)
+                                   storey=options.ceiling_storey,
+                                   quantile=options.ceiling_quantile)
         for fid, u in own_pairs[1].items():
             o = obs[fid]
             t = o.frame.pose.t
@@ -1047,7 +1052,8 @@ def observe_frames(
                                             -1.0 if ceiling_walls else options.ceiling_tolerance,
                                             fill=options.ceiling_fill,
                                             pull_in=options.ceiling_pull_in,
-                                            storey=options.ceiling_storey)
+                                            storey=options.ceiling_storey,
+                                            quantile=options.ceiling_quantile)
             for room, height in ceilings.items():
                 if height is None:
                     first = next(o for o in obs.values() if o.frame.room == room)
@@ -1096,7 +1102,7 @@ def _point_sigma(xy: NDArray[np.float64], cam: NDArray[np.float64]) -> NDArray[n
 
 def _room_ceilings(
     obs: dict[str, FrameObservation], inputs: Inputs, floor_points: dict[str, NDArray],
-    *, storey: float | None = None,
+    *, storey: float | None = None, quantile: float | None = None,
 ) -> tuple[dict[str, tuple[NDArray, NDArray]], dict[str, NDArray], dict[str, float | None]]:
     """Each photo's wall-ceiling boundary and each room's ceiling height from the pairs.
 
@@ -1105,6 +1111,7 @@ def _room_ceilings(
         inputs: the layouts.
         floor_points: frame id -> (N, 2) the photo's floor boundary in the plan, metres.
         storey: ``PlanOptions.ceiling_storey`` (None: each room's own height).
+        quantile: ``PlanOptions.ceiling_quantile`` (None: the mode of the pairs).
 
     Returns:
         ``(ceiling, unit, heights)``: frame id -> ``(uv, xy)`` of its wall-ceiling boundary
@@ -1131,7 +1138,7 @@ def _room_ceilings(
         with np.errstate(invalid="ignore", divide="ignore"):
             unit[fid] = pair_by_azimuth(cam, xy, cxy[ok])
             per_room[f.room].append(o.height + np.linalg.norm(xy - cam, axis=1) / unit[fid])
-    heights = {room: room_ceiling_height(np.concatenate(v)) if v else None
+    heights = {room: room_ceiling_height(np.concatenate(v), quantile=quantile) if v else None
                for room, v in per_room.items()}
     if storey is not None:
         heights = storey_ceiling_heights(heights, storey)
@@ -1148,7 +1155,7 @@ def _walls_from_ceiling_only(o: FrameObservation) -> None:
 def _rescue_hidden_floor(
     obs: dict[str, FrameObservation], polys: dict, inputs: Inputs, tolerance: float,
     *, fill: Literal["off", "photos", "columns"] = "photos", pull_in: float | None = None,
-    storey: float | None = None,
+    storey: float | None = None, quantile: float | None = None,
 ) -> dict[str, float | None]:
     """Move floor points hidden by furniture out to the wall the ceiling shows (in place).
 
@@ -1162,7 +1169,7 @@ def _rescue_hidden_floor(
     :mod:`griha.geometry.ceiling`.
     """
     ceiling, unit, heights = _room_ceilings(obs, inputs, {fid: p[0] for fid, p in polys.items()},
-                                            storey=storey)
+                                            storey=storey, quantile=quantile)
     for fid, (_, cxy) in ceiling.items():
         o = obs[fid]
         height = o.ceiling_height = heights[o.frame.room]
@@ -1202,7 +1209,8 @@ def _fill_labels_from_ceiling(
         return  # nothing to fill: skip the ceiling boundaries of every photo
     ceiling, _, heights = pairs or _room_ceilings(obs, inputs,
                                                   {fid: o.points for fid, o in obs.items()},
-                                                  storey=options.ceiling_storey)
+                                                  storey=options.ceiling_storey,
+                                                  quantile=options.ceiling_quantile)
     for fid, (uv, cxy) in ceiling.items():
         o = obs[fid]
         f = o.frame

@@ -157,17 +157,20 @@ def pair_by_azimuth(
 
 def room_ceiling_height(
     heights: ArrayLike, *, bin_m: float = 0.02, smooth: int = 5, min_pairs: int = 20,
+    quantile: float | None = None,
 ) -> float | None:
     """The room's ceiling height above its floor: the mode of its floor/ceiling pairs.
 
     The peak of the smoothed histogram, refined to the mean of the estimates within half the
-    smoothing window of it.
+    smoothing window of it; or, with ``quantile``, that quantile of the estimates (hidden
+    stretches of wall foot pull estimates down, never up, so an upper quantile offsets them).
 
     Args:
         heights: (N,) per-pair estimates ``h + d_f / d_c``, metres.
         bin_m: histogram bin, metres.
         smooth: the histogram is smoothed by a box of this many bins.
         min_pairs: fewer finite estimates give None.
+        quantile: in (0, 1): this quantile instead of the mode; None: the mode.
 
     Returns:
         Metres, or None when there are too few pairs.
@@ -179,6 +182,8 @@ def room_ceiling_height(
     h = h[np.isfinite(h) & (h > 0)]
     if len(h) < min_pairs:
         return None
+    if quantile is not None:
+        return round(float(np.quantile(h, quantile)), 6)
     lo, hi = np.percentile(h, [1, 99])
     edges = np.arange(lo - smooth * bin_m, hi + (smooth + 1) * bin_m, bin_m)
     hist, edges = np.histogram(h, bins=edges)

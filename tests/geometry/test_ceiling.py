@@ -106,6 +106,14 @@ def test_hidden_boundary_is_moved_out_to_the_wall_and_visible_boundary_is_kept()
     assert np.median(_distance_to_walls(clean_xy)) < 0.05
 
 
+def test_an_upper_quantile_of_the_pairs_instead_of_their_mode():
+    pairs = [2.5] * 30 + [3.0] * 50 + [3.3] * 20  # 100 pairs: the mode is 3.0
+    assert room_ceiling_height(pairs) == 3.0
+    assert room_ceiling_height(pairs, quantile=0.9) == 3.3   # beyond the 80th pair
+    assert room_ceiling_height(pairs, quantile=0.2) == 2.5
+    assert room_ceiling_height([3.0] * 10, quantile=0.5) is None  # too few pairs either way
+
+
 def test_ceiling_height_needs_enough_pairs_and_lengths_must_match():
     assert room_ceiling_height([2.9] * 10) is None
     assert room_ceiling_height([np.nan] * 40) is None
