@@ -378,8 +378,20 @@ class PlanOptions:
             although the rooms' measured heights got closer to the truth (labs train, 10
             captures: mean absolute error 0.100 -> 0.068 m, a one-off): mixed, so off.
         ceiling_quantile: floor-plane, where the room's ceiling height is measured: that
-            quantile of the room's floor/ceiling pairs instead of their mode
-            (:func:`~griha.geometry.ceiling.room_ceiling_height`). None (default): the mode.
+            quantile of the room's floor/ceiling pairs, or ``"mode"``, their mode
+            (:func:`~griha.geometry.ceiling.room_ceiling_height`). A learned wall-floor
+            boundary that stops at furniture puts pairs too low, never too high, so the mode
+            measures the ceiling too low (``results/ceiling_height_today.md``: by 2.6 / 8.1 /
+            8.6 cm on average in classrooms / offices / labs, 10 train captures each); an
+            upper quantile offsets it. None: 0.65 for model layouts, ``"mode"`` for true ones.
+            Chosen on the selection set (``python eval/model_plans.py --splits train val
+            --limit 20 --variant q65:ceiling_quantile=0.65 --variant
+            q65-storey10:ceiling_quantile=0.65,ceiling_storey=0.1 --variant
+            q70:ceiling_quantile=0.7``, ``results/model_plans_ceiling_quantile.md``, 25
+            captures per preset, layout stage 8) against the mode
+            (``results/model_plans_ceiling_storey.md``'s default rows): area MAPE 5.00 / 4.04
+            / 6.03 -> 4.72 / 4.14 / 5.33 % (classrooms / offices / labs; 0.7: 5.31 / 4.16 /
+            5.49), aspect 2.45 / 1.57 / 1.72 -> 2.51 / 1.56 / 1.55 %.
         ceiling_sigma: ``ceiling_level``: metres, the scatter of the rooms' ceiling heights
             about the storey's (the synthetic world's rooms differ by up to 2 cm); it does not
             average over a room's photos.
@@ -433,7 +445,7 @@ class PlanOptions:
     ceiling_passes: int = 2
     ceiling_level: bool = True
     ceiling_storey: float | None = None
-    ceiling_quantile: float | None = None
+    ceiling_quantile: float | Literal["mode"] | None = None
     ceiling_sigma: float = 0.015
     ceiling_tilt: float = 0.005
     ceiling_photo_sigma: float | None = None
@@ -463,6 +475,8 @@ class PlanOptions:
             else self.ceiling_refine,
             ceiling_fill=("columns" if layout == "model" else "photos")
             if self.ceiling_fill is None else self.ceiling_fill,
+            ceiling_quantile=(0.65 if layout == "model" else "mode")
+            if self.ceiling_quantile is None else self.ceiling_quantile,
             ceiling_photo_sigma=(0.1 if layout == "model" else 0.0)
             if self.ceiling_photo_sigma is None else self.ceiling_photo_sigma,
             floor_tilt=(layout != "model") if self.floor_tilt is None else self.floor_tilt,
@@ -1102,7 +1116,7 @@ def _point_sigma(xy: NDArray[np.float64], cam: NDArray[np.float64]) -> NDArray[n
 
 def _room_ceilings(
     obs: dict[str, FrameObservation], inputs: Inputs, floor_points: dict[str, NDArray],
-    *, storey: float | None = None, quantile: float | None = None,
+    *, storey: float | None = None, quantile: float | str | None = None,
 ) -> tuple[dict[str, tuple[NDArray, NDArray]], dict[str, NDArray], dict[str, float | None]]:
     """Each photo's wall-ceiling boundary and each room's ceiling height from the pairs.
 
@@ -1111,7 +1125,7 @@ def _room_ceilings(
         inputs: the layouts.
         floor_points: frame id -> (N, 2) the photo's floor boundary in the plan, metres.
         storey: ``PlanOptions.ceiling_storey`` (None: each room's own height).
-        quantile: ``PlanOptions.ceiling_quantile`` (None: the mode of the pairs).
+        quantile: ``PlanOptions.ceiling_quantile`` (None or ``"mode"``: the mode of the pairs).
 
     Returns:
         ``(ceiling, unit, heights)``: frame id -> ``(uv, xy)`` of its wall-ceiling boundary
@@ -1138,7 +1152,8 @@ def _room_ceilings(
         with np.errstate(invalid="ignore", divide="ignore"):
             unit[fid] = pair_by_azimuth(cam, xy, cxy[ok])
             per_room[f.room].append(o.height + np.linalg.norm(xy - cam, axis=1) / unit[fid])
-    heights = {room: room_ceiling_height(np.concatenate(v), quantile=quantile) if v else None
+    q = None if quantile in (None, "mode") else float(quantile)
+    heights = {room: room_ceiling_height(np.concatenate(v), quantile=q) if v else None
                for room, v in per_room.items()}
     if storey is not None:
         heights = storey_ceiling_heights(heights, storey)
@@ -1155,7 +1170,7 @@ def _walls_from_ceiling_only(o: FrameObservation) -> None:
 def _rescue_hidden_floor(
     obs: dict[str, FrameObservation], polys: dict, inputs: Inputs, tolerance: float,
     *, fill: Literal["off", "photos", "columns"] = "photos", pull_in: float | None = None,
-    storey: float | None = None, quantile: float | None = None,
+    storey: float | None = None, quantile: float | str | None = None,
 ) -> dict[str, float | None]:
     """Move floor points hidden by furniture out to the wall the ceiling shows (in place).
 
