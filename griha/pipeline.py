@@ -391,7 +391,10 @@ class PlanOptions:
             captures per preset, layout stage 8) against the mode
             (``results/model_plans_ceiling_storey.md``'s default rows): area MAPE 5.00 / 4.04
             / 6.03 -> 4.72 / 4.14 / 5.33 % (classrooms / offices / labs; 0.7: 5.31 / 4.16 /
-            5.49), aspect 2.45 / 1.57 / 1.72 -> 2.51 / 1.56 / 1.55 %.
+            5.49), aspect 2.45 / 1.57 / 1.72 -> 2.51 / 1.56 / 1.55 %; on 35 captures per
+            preset (``--splits train val --limit 30 --variant default --variant
+            mode:ceiling_quantile=mode``, ``results/model_plans_ceiling_quantile35.md``) 4.48
+            / 4.06 / 5.85 -> 4.01 / 4.16 / 5.13 % area.
         ceiling_sigma: ``ceiling_level``: metres, the scatter of the rooms' ceiling heights
             about the storey's (the synthetic world's rooms differ by up to 2 cm); it does not
             average over a room's photos.
