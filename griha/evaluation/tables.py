@@ -250,7 +250,10 @@ def render_all(results_dir: str | Path, commit: str) -> str:
     parts.append("Command: `python eval/tables.py -m dataset=classrooms,offices,labs "
                  "method=paper,floorplane inputs=oracle,model`, the rows `oracle, doors model` "
                  "(true layouts, the detector's doors) by `python eval/tables.py -m "
-                 "dataset=classrooms,offices,labs inputs=oracle doors=model`, then "
+                 "dataset=classrooms,offices,labs inputs=oracle doors=model`, the rows of 15 "
+                 "floors (seeds 900000-900014, the first five are the 5-floor rows' floors) by "
+                 "`python eval/tables.py -m dataset=classrooms,offices,labs method=floorplane "
+                 "inputs=model,oracle floors=15`, then "
                  "`python eval/tables.py stage=render`. Area and aspect-ratio mean absolute % "
                  "error per the contract; mean over floors.\n")
     parts.append(table3(runs) if runs else "_not run yet_")
