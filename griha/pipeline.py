@@ -1155,6 +1155,9 @@ def _room_ceilings(
         with np.errstate(invalid="ignore", divide="ignore"):
             unit[fid] = pair_by_azimuth(cam, xy, cxy[ok])
             per_room[f.room].append(o.height + np.linalg.norm(xy - cam, axis=1) / unit[fid])
+    if isinstance(quantile, str) and quantile != "mode":
+        raise ValueError(f"PlanOptions.ceiling_quantile: expected a number in (0, 1) or 'mode', "
+                         f"got {quantile!r}")
     q = None if quantile in (None, "mode") else float(quantile)
     heights = {room: room_ceiling_height(np.concatenate(v), quantile=q) if v else None
                for room, v in per_room.items()}

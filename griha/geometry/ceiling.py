@@ -178,6 +178,8 @@ def room_ceiling_height(
     >>> room_ceiling_height([2.5] * 30 + [3.0] * 50 + [3.3] * 10)
     3.0
     """
+    if quantile is not None and not 0.0 < quantile < 1.0:
+        raise ValueError(f"quantile must lie in (0, 1), got {quantile}")
     h = np.asarray(heights, dtype=np.float64).ravel()
     h = h[np.isfinite(h) & (h > 0)]
     if len(h) < min_pairs:

@@ -112,6 +112,8 @@ def test_an_upper_quantile_of_the_pairs_instead_of_their_mode():
     assert room_ceiling_height(pairs, quantile=0.9) == 3.3   # beyond the 80th pair
     assert room_ceiling_height(pairs, quantile=0.2) == 2.5
     assert room_ceiling_height([3.0] * 10, quantile=0.5) is None  # too few pairs either way
+    with pytest.raises(ValueError, match=r"quantile must lie in \(0, 1\), got 65"):
+        room_ceiling_height(pairs, quantile=65)
 
 
 def test_ceiling_height_needs_enough_pairs_and_lengths_must_match():
