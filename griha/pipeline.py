@@ -383,7 +383,7 @@ class PlanOptions:
             boundary that stops at furniture puts pairs too low, never too high, so the mode
             measures the ceiling too low (``results/ceiling_height_today.md``: by 2.6 / 8.1 /
             8.6 cm on average in classrooms / offices / labs, 10 train captures each); an
-            upper quantile offsets it. None (default): ``"mode"``. 0.65 was better on the
+            upper quantile offsets it. Default ``"mode"``. 0.65 was better on the
             selection set (``python eval/model_plans.py --splits train val
             --limit 20 --variant q65:ceiling_quantile=0.65 --variant
             q65-storey10:ceiling_quantile=0.65,ceiling_storey=0.1 --variant
@@ -454,7 +454,7 @@ class PlanOptions:
     ceiling_passes: int = 2
     ceiling_level: bool = True
     ceiling_storey: float | None = None
-    ceiling_quantile: float | Literal["mode"] | None = None
+    ceiling_quantile: float | Literal["mode"] = "mode"
     ceiling_sigma: float = 0.015
     ceiling_tilt: float = 0.005
     ceiling_photo_sigma: float | None = None
@@ -467,6 +467,9 @@ class PlanOptions:
 
     def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
         """The options with method (and layout source) defaults filled in."""
+        if isinstance(self.ceiling_quantile, str) and self.ceiling_quantile != "mode":
+            raise ValueError("PlanOptions.ceiling_quantile: expected a number in (0, 1) or "
+                             f"'mode', got {self.ceiling_quantile!r}")
         return replace(
             self,
             resplit_walls=(layout == "model") if self.resplit_walls is None
@@ -484,7 +487,6 @@ class PlanOptions:
             else self.ceiling_refine,
             ceiling_fill=("columns" if layout == "model" else "photos")
             if self.ceiling_fill is None else self.ceiling_fill,
-            ceiling_quantile="mode" if self.ceiling_quantile is None else self.ceiling_quantile,
             ceiling_photo_sigma=(0.1 if layout == "model" else 0.0)
             if self.ceiling_photo_sigma is None else self.ceiling_photo_sigma,
             floor_tilt=(layout != "model") if self.floor_tilt is None else self.floor_tilt,
@@ -1058,8 +1060,7 @@ def observe_frames(
     own_pairs = None  # pairs of the photos' own wall-floor boundaries (before fill or rescue)
     if method == "floorplane" and options.ceiling_level and options.floor == "calibrate":
         own_pairs = _room_ceilings(obs, inputs, {fid: o.points for fid, o in obs.items()},
-                                   storey=options.ceiling_storey,
-                                   quantile=options.ceiling_quantile)
+                                   options)
         for fid, u in own_pairs[1].items():
             o = obs[fid]
             t = o.frame.pose.t
@@ -1070,12 +1071,8 @@ def observe_frames(
         polys = {fid: _boundary_plan_points(o, inputs) for fid, o in obs.items()}
         if options.ceiling_rescue:
             # tolerance -1: every paired point is moved to the ceiling's wall
-            ceilings = _rescue_hidden_floor(obs, polys, inputs,
-                                            -1.0 if ceiling_walls else options.ceiling_tolerance,
-                                            fill=options.ceiling_fill,
-                                            pull_in=options.ceiling_pull_in,
-                                            storey=options.ceiling_storey,
-                                            quantile=options.ceiling_quantile)
+            ceilings = _rescue_hidden_floor(obs, polys, inputs, options,
+                                            -1.0 if ceiling_walls else options.ceiling_tolerance)
             for room, height in ceilings.items():
                 if height is None:
                     first = next(o for o in obs.values() if o.frame.room == room)
@@ -1124,7 +1121,7 @@ def _point_sigma(xy: NDArray[np.float64], cam: NDArray[np.float64]) -> NDArray[n
 
 def _room_ceilings(
     obs: dict[str, FrameObservation], inputs: Inputs, floor_points: dict[str, NDArray],
-    *, storey: float | None = None, quantile: float | str | None = None,
+    options: PlanOptions,
 ) -> tuple[dict[str, tuple[NDArray, NDArray]], dict[str, NDArray], dict[str, float | None]]:
     """Each photo's wall-ceiling boundary and each room's ceiling height from the pairs.
 
@@ -1132,8 +1129,8 @@ def _room_ceilings(
         obs: stage 2's floor-plane observations (photos without ``height`` are left out).
         inputs: the layouts.
         floor_points: frame id -> (N, 2) the photo's floor boundary in the plan, metres.
-        storey: ``PlanOptions.ceiling_storey`` (None: each room's own height).
-        quantile: ``PlanOptions.ceiling_quantile`` (None or ``"mode"``: the mode of the pairs).
+        options: how a room's height is taken from its pairs (``ceiling_quantile``,
+            ``ceiling_storey``).
 
     Returns:
         ``(ceiling, unit, heights)``: frame id -> ``(uv, xy)`` of its wall-ceiling boundary
@@ -1160,14 +1157,11 @@ def _room_ceilings(
         with np.errstate(invalid="ignore", divide="ignore"):
             unit[fid] = pair_by_azimuth(cam, xy, cxy[ok])
             per_room[f.room].append(o.height + np.linalg.norm(xy - cam, axis=1) / unit[fid])
-    if isinstance(quantile, str) and quantile != "mode":
-        raise ValueError(f"PlanOptions.ceiling_quantile: expected a number in (0, 1) or 'mode', "
-                         f"got {quantile!r}")
-    q = None if quantile in (None, "mode") else float(quantile)
+    q = None if options.ceiling_quantile == "mode" else float(options.ceiling_quantile)
     heights = {room: room_ceiling_height(np.concatenate(v), quantile=q) if v else None
                for room, v in per_room.items()}
-    if storey is not None:
-        heights = storey_ceiling_heights(heights, storey)
+    if options.ceiling_storey is not None:
+        heights = storey_ceiling_heights(heights, options.ceiling_storey)
     return ceiling, unit, heights
 
 
@@ -1179,23 +1173,23 @@ def _walls_from_ceiling_only(o: FrameObservation) -> None:
 
 
 def _rescue_hidden_floor(
-    obs: dict[str, FrameObservation], polys: dict, inputs: Inputs, tolerance: float,
-    *, fill: Literal["off", "photos", "columns"] = "photos", pull_in: float | None = None,
-    storey: float | None = None, quantile: float | str | None = None,
+    obs: dict[str, FrameObservation], polys: dict, inputs: Inputs, options: PlanOptions,
+    tolerance: float,
 ) -> dict[str, float | None]:
     """Move floor points hidden by furniture out to the wall the ceiling shows (in place).
 
     ``polys`` are :func:`_boundary_plan_points` outputs, replaced by the corrected points.
     ``tolerance``: see :func:`~griha.geometry.ceiling.rescue_hidden_floor` (-1: every paired
-    point is moved). ``fill`` (see ``PlanOptions.ceiling_fill``): columns with a wall-ceiling
-    but no wall-floor boundary add points from the ceiling
-    (:func:`~griha.geometry.ceiling.fill_from_ceiling`), in photos that give no wall segment
-    from their floor (``"photos"``) or in all (``"columns"``). Returns each room's ceiling
+    point is moved). ``options.ceiling_fill``: columns with a wall-ceiling but no wall-floor
+    boundary add points from the ceiling (:func:`~griha.geometry.ceiling.fill_from_ceiling`),
+    in photos that give no wall segment from their floor (``"photos"``) or in all
+    (``"columns"``); ``options.ceiling_pull_in``: see there. Returns each room's ceiling
     height above its floor (metres; None when too few pairs), see
     :mod:`griha.geometry.ceiling`.
     """
     ceiling, unit, heights = _room_ceilings(obs, inputs, {fid: p[0] for fid, p in polys.items()},
-                                            storey=storey, quantile=quantile)
+                                            options)
+    fill, pull_in = options.ceiling_fill, options.ceiling_pull_in
     for fid, (_, cxy) in ceiling.items():
         o = obs[fid]
         height = o.ceiling_height = heights[o.frame.room]
@@ -1235,8 +1229,7 @@ def _fill_labels_from_ceiling(
         return  # nothing to fill: skip the ceiling boundaries of every photo
     ceiling, _, heights = pairs or _room_ceilings(obs, inputs,
                                                   {fid: o.points for fid, o in obs.items()},
-                                                  storey=options.ceiling_storey,
-                                                  quantile=options.ceiling_quantile)
+                                                  options)
     for fid, (uv, cxy) in ceiling.items():
         o = obs[fid]
         f = o.frame
