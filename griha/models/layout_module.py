@@ -20,7 +20,8 @@ __all__ = ["LayoutModule", "LOG_KEYS", "export_layout_weights", "overlay"]
 
 #: Log keys (``<stage>/<key>``).
 LOG_KEYS = ("loss", "loss_boundary", "loss_corner", "loss_room_type", "pixel_error",
-            "corner_error", "room_type_accuracy", "boundary_pixel_error")  # fmt: skip
+            "corner_error", "room_type_accuracy", "boundary_pixel_error",
+            "loss_column")  # fmt: skip
 
 
 def overlay(rgb: np.ndarray, boundary: np.ndarray, corner: np.ndarray) -> np.ndarray:
@@ -94,8 +95,9 @@ class LayoutModule(L.LightningModule):
         terms = self.loss(out, batch)
         bs = batch["image"].shape[0]
         self.log(f"{stage}/loss", terms["loss"], prog_bar=True, batch_size=bs)
-        for k in ("boundary", "corner", "room_type"):
-            self.log(f"{stage}/loss_{k}", terms[k], batch_size=bs)
+        for k in ("boundary", "corner", "room_type", "column"):
+            if k in terms:
+                self.log(f"{stage}/loss_{k}", terms[k], batch_size=bs)
         return out, terms
 
     def training_step(self, batch: dict[str, torch.Tensor], batch_idx: int) -> torch.Tensor:

@@ -16,7 +16,12 @@ from griha.models.layout_infer import LayoutPredictor
 from griha.models.layout_lines import manhattan_line_maps
 from griha.models.layout_module import export_layout_weights
 from griha.models.layout_post import fit_layout
-from griha.models.losses.layout import LayoutLoss, weighted_bce
+from griha.models.losses.layout import (
+    LayoutLoss,
+    column_boundary_loss,
+    column_boundary_rows,
+    weighted_bce,
+)
 from griha.models.nets.layoutnet import LayoutNet
 
 H, W = 96, 128
@@ -59,6 +64,40 @@ def test_loss_values_and_gradcheck():
         return loss({"boundary": b, "corner": c, "room_type": t}, batch)["loss"]
 
     assert torch.autograd.gradcheck(f, (out["boundary"], out["corner"], out["room_type"]))
+
+
+def test_column_boundary_rows_and_loss_hand_worked():
+    # rows 0-1 ceiling, then a wall down to row 3 (column 0) or row 2 (column 1), then floor;
+    # column 2 is all wall (neither boundary)
+    labels = torch.tensor([[[2, 2, 3], [2, 2, 3], [3, 3, 3], [3, 1, 3], [1, 1, 3], [1, 1, 3]]])
+    rows, valid = column_boundary_rows(labels)
+    assert rows[0, 0, :2].tolist() == [3.5, 2.5]  # between the last wall and first floor row
+    assert rows[0, 1, :2].tolist() == [1.5, 1.5]
+    assert valid[0].tolist() == [[True, True, False], [True, True, False]]
+    # logits peaked on the two pixels of each line (where boundary_lines draws it): loss 0
+    logits = torch.full((1, 2, 6, 3), -30.0, dtype=torch.float64)
+    logits[0, 0, 3:5, 0] = logits[0, 0, 2:4, 1] = logits[0, 1, 1:3, :2] = 30.0
+    assert float(column_boundary_loss(logits, rows, valid)) == pytest.approx(0.0, abs=1e-9)
+    # the wall-floor peak of column 1 two rows too low: 2 rows / 6 rows over 4 valid columns
+    logits[0, 0, :, 1] = -30.0
+    logits[0, 0, 4:6, 1] = 30.0
+    assert float(column_boundary_loss(logits, rows, valid)) == pytest.approx(2 / 6 / 4)
+    lg = torch.randn(1, 2, 6, 3, dtype=torch.float64, requires_grad=True)
+    assert torch.autograd.gradcheck(lambda x: column_boundary_loss(x, rows, valid), (lg,))
+    with pytest.raises(ValueError, match="labels"):
+        column_boundary_rows(labels[0])
+    loss = LayoutLoss(column_weight=2.0)
+    out = {"boundary": torch.zeros(1, 3, 6, 3), "corner": torch.zeros(1, 6, 6, 3),
+           "room_type": torch.zeros(1, 11)}
+    batch = {"boundary": torch.zeros(1, 3, 6, 3), "corner": torch.zeros(1, 6, 6, 3),
+             "room_type": torch.tensor([-1])}
+    with pytest.raises(KeyError, match="labels"):
+        loss(out, batch)
+    terms = loss(out, {**batch, "labels": labels})
+    # uniform logits: the soft-argmax of every column is row 2.5
+    assert float(terms["column"]) == pytest.approx((1 + 0 + 1 + 1) / 6 / 4)
+    assert float(terms["loss"]) == pytest.approx(
+        float(terms["boundary"] + terms["corner"] + 2.0 * terms["column"]))
 
 
 @pytest.mark.parametrize(("yaw", "pitch"), [(np.pi / 4, 0.0), (0.0, 0.1), (1.1, 0.0),
