@@ -47,11 +47,16 @@ def fit(trainer: Any, model: Any, datamodule: Any, ckpt_path: str | None = None)
 
 
 def best_checkpoint(callbacks: Iterable[Any]) -> str:
-    """The best checkpoint path of the first ``ModelCheckpoint`` that saved one, or ``""``."""
+    """The best checkpoint of the first monitoring ``ModelCheckpoint`` that saved one, or ``""``.
+
+    Checkpoint callbacks without a monitor (``latest_checkpoint`` of
+    ``configs/callbacks/default.yaml``) keep the latest weights, not the best, and are skipped.
+    """
     from lightning.pytorch.callbacks import ModelCheckpoint
 
     return next((c.best_model_path for c in callbacks
-                 if isinstance(c, ModelCheckpoint) and c.best_model_path), "")  # fmt: skip
+                 if isinstance(c, ModelCheckpoint) and c.monitor is not None
+                 and c.best_model_path), "")  # fmt: skip
 
 
 def load_net_weights(net: Any, path: str | Path) -> Any:

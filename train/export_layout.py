@@ -1,9 +1,10 @@
 """Export a layout run's checkpoint as fp16 weights, for runs stopped before their own export.
 
-    python train/export_layout.py RUN_DIR [--checkpoint best|last|PATH] [--out PATH]
+    python train/export_layout.py RUN_DIR [--checkpoint best|last|latest|PATH] [--out PATH]
 
 ``RUN_DIR`` is a ``train/layout.py`` output folder (its ``config.yaml`` rebuilds the network;
-``checkpoints/best-*.ckpt`` or ``last.ckpt`` holds the weights). Writes
+``checkpoints/best-*.ckpt``, ``last.ckpt`` or ``latest.ckpt`` (the latest validation's,
+best or not) holds the weights). Writes
 ``RUN_DIR/weights/layout.pt`` (the format of ``data/weights/layout.pt``) unless ``--out`` says
 otherwise, and refuses to overwrite an existing file.
 """
@@ -30,8 +31,8 @@ def export_run(run_dir: Path, checkpoint: str = "best", out: Path | None = None)
     cfg_path = run_dir / "config.yaml"
     if not cfg_path.is_file():
         raise SystemExit(f"{cfg_path}: no such file (not a train/layout.py output folder?)")
-    if checkpoint in ("best", "last"):
-        pattern = "best-*.ckpt" if checkpoint == "best" else "last.ckpt"
+    if checkpoint in ("best", "last", "latest"):
+        pattern = "best-*.ckpt" if checkpoint == "best" else f"{checkpoint}.ckpt"
         found = sorted((run_dir / "checkpoints").glob(pattern))
         if not found:
             raise SystemExit(f"{run_dir / 'checkpoints'}: no {pattern}")
@@ -53,7 +54,7 @@ def export_run(run_dir: Path, checkpoint: str = "best", out: Path | None = None)
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("run_dir", type=Path)
-    ap.add_argument("--checkpoint", default="best", help="best, last or a .ckpt path")
+    ap.add_argument("--checkpoint", default="best", help="best, last, latest or a .ckpt path")
     ap.add_argument("--out", type=Path, default=None)
     args = ap.parse_args(argv)
     print(export_run(args.run_dir, args.checkpoint, args.out))

@@ -104,6 +104,9 @@ def test_export_of_a_run_stopped_before_its_own_export(tmp_path, synth_root):
     assert LayoutPredictor.from_weights(out).input_size == (32, 48)
     with pytest.raises(SystemExit, match="exists"):
         module.export_run(run, "last")
+    # latest.ckpt: the latest validation's weights, kept whether or not they were the best
+    latest = module.export_run(run, "latest", tmp_path / "latest.pt")
+    assert torch.load(latest, weights_only=False)["meta"]["global_step"] == 2
 
 
 def test_a_run_resumes_from_its_own_checkpoint(tmp_path, synth_root):
