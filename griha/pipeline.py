@@ -282,6 +282,9 @@ class PlanOptions:
             %, benchmark floors (Table 3) 5.70 / 5.15 / 7.46 against 5.81 / 6.18 / 7.14 %, the
             6 captures of ``eval/capture_variants.py`` as stored 4.20 against 3.89 %. True
             layouts give one segment per wall label, so nothing changes with them.
+        wall_range_power: floor-plane: a wall's photos weigh ``(1 + r^2)^(-p/2)`` by their
+            distance ``r`` from it (:func:`~griha.geometry.walls.fit_room_rectangle`'s
+            ``range_power``; 0, the default: equally).
         upright: turn photos stored sideways or upside down (by their pose's gravity; a phone
             held in portrait whose app stores the sensor's landscape image and pose) upright
             before the networks and the boundary extraction see them (see
@@ -464,6 +467,7 @@ class PlanOptions:
     corner_ray_sd: float = 0.01
     corner_wall_sd: float = 0.05
     wall_photo_offset: Literal["mean", "outer"] = "outer"
+    wall_range_power: float = 0.0
 
     def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
         """The options with method (and layout source) defaults filled in."""
@@ -1513,7 +1517,8 @@ def solve_rooms(
                 fit_args = dict(fixed_directions=options.local, support=options.wall_support,
                                 corner_adjust=bool(options.corner_adjust),
                                 ray_sd=options.corner_ray_sd, wall_sd=options.corner_wall_sd,
-                                photo_offset=options.wall_photo_offset)
+                                photo_offset=options.wall_photo_offset,
+                                range_power=options.wall_range_power)
                 try:
                     fit = fit_room_rectangle(segs, theta,
                                              fill_missing=bool(options.resplit_walls),

@@ -205,6 +205,7 @@ def fit_room_rectangle(
     wall_sd: float = 0.05,
     ray_sd: float = 0.01,
     photo_offset: Literal["mean", "outer"] = "mean",
+    range_power: float = 0.0,
 ) -> RoomFit:
     """Fit a rectangular room to all of its photos' wall segments together.
 
@@ -250,6 +251,11 @@ def fit_room_rectangle(
             cameras. A wall's foot is the farthest boundary a photo sees on that side:
             furniture along the wall only adds runs in front of it (a learned boundary that
             stops at a desk), never behind.
+        range_power: the photos' offsets are averaged with weights ``(1 + r^2)^(-p/2)``,
+            ``r`` (metres) the distance from the photo's camera to its segment's points (the
+            median point; with ``"mean"`` the mean over its segments): a boundary pixel's
+            footprint on the floor grows as ``r^2``, so far views measure a wall less well.
+            0: every photo weighs the same.
 
     Returns:
         The :class:`RoomFit`.
@@ -259,6 +265,8 @@ def fit_room_rectangle(
     """
     if photo_offset not in ("mean", "outer"):
         raise ValueError(f"photo_offset: expected 'mean' or 'outer', got {photo_offset!r}")
+    if not np.isfinite(range_power) or range_power < 0:
+        raise ValueError(f"range_power: expected a number >= 0, got {range_power!r}")
     if not segments:
         raise RoomFitError("no wall-floor boundary seen in any photo")
     warnings: list[str] = []
@@ -318,14 +326,19 @@ def fit_room_rectangle(
                     )
                 _, _, g = max(cands, key=lambda c: c[0])
             # each photo counts once: average per-frame offsets
-            per_frame: dict[str, list[float]] = {}
+            per_frame: dict[str, list[tuple[float, float]]] = {}
             for k in g:
-                per_frame.setdefault(segs[k].frame, []).append(float(offs[k]))
+                r_k = float(np.linalg.norm(np.median(segs[k].points, axis=0) - segs[k].camera))
+                per_frame.setdefault(segs[k].frame, []).append((float(offs[k]), r_k))
             if photo_offset == "outer":
-                vals = np.array([max(v) if side > 0 else min(v) for v in per_frame.values()])
+                pick = [(max if side > 0 else min)(v, key=lambda t: t[0])
+                        for v in per_frame.values()]
+                vals = np.array([t[0] for t in pick])
+                ranges = np.array([t[1] for t in pick])
             else:
-                vals = np.array([np.mean(v) for v in per_frame.values()])
-            off = _robust_offset(vals, np.ones_like(vals))
+                vals = np.array([np.mean([t[0] for t in v]) for v in per_frame.values()])
+                ranges = np.array([np.mean([t[1] for t in v]) for v in per_frame.values()])
+            off = _robust_offset(vals, (1.0 + ranges**2) ** (-0.5 * range_power))
             wsegs = [segs[k] for k in g]
             spread = float(vals.max() - vals.min()) if len(vals) > 1 else 0.0
             line = None

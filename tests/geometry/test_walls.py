@@ -54,6 +54,20 @@ def test_each_photo_counts_once_and_outlier_photo_is_rejected():
     assert any("candidate walls" in w for w in fit.warnings)
 
 
+def test_range_power_weighs_near_photos_more():
+    # the bottom wall (y = 0) seen right by two photos 1.5 m away, and 2.4 cm low by one 0.5 m
+    # above it; equal weights: the mean -0.8 cm; range_power 2: weights 1 / (1 + r^2)
+    segs = _segments()
+    near = segment_from_points("g", 3, _wall((0, -0.024), (4, -0.024)), np.array([2.0, 0.5]))
+    fit = fit_room_rectangle(segs + [near], 0.0)
+    assert fit.polygon[:, 1].min() == pytest.approx(-0.008)
+    w_far, w_near = 1 / (1 + 1.5**2), 1 / (1 + 0.524**2)
+    fit = fit_room_rectangle(segs + [near], 0.0, range_power=2.0)
+    assert fit.polygon[:, 1].min() == pytest.approx(-0.024 * w_near / (w_near + 2 * w_far))
+    with pytest.raises(ValueError, match="range_power"):
+        fit_room_rectangle(segs, 0.0, range_power=-1.0)
+
+
 @pytest.mark.parametrize("support", ["points", "consensus"])
 def test_a_photo_with_a_run_in_front_of_its_wall_counts_its_outer_run(support):
     # photo 0 sees the right wall (x = 4) and, in front of it, a desk's foot at x = 3.9 (a
