@@ -285,6 +285,10 @@ class PlanOptions:
         wall_range_power: floor-plane: a wall's photos weigh ``(1 + r^2)^(-p/2)`` by their
             distance ``r`` from it (:func:`~griha.geometry.walls.fit_room_rectangle`'s
             ``range_power``; 0, the default: equally).
+        floor_range_power: floor-plane: the floor calibration's rows of a photo weigh
+            ``(1 + a^2)^(-p/2)``, ``a`` its distance-to-height ratio to the wall
+            (:func:`~griha.geometry.floorcal.calibrate_floors`' ``range_power``; 0, the
+            default: equally).
         upright: turn photos stored sideways or upside down (by their pose's gravity; a phone
             held in portrait whose app stores the sensor's landscape image and pose) upright
             before the networks and the boundary extraction see them (see
@@ -468,6 +472,7 @@ class PlanOptions:
     corner_wall_sd: float = 0.05
     wall_photo_offset: Literal["mean", "outer"] = "outer"
     wall_range_power: float = 0.0
+    floor_range_power: float = 0.0
 
     def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
         """The options with method (and layout source) defaults filled in."""
@@ -1484,7 +1489,7 @@ def solve_rooms(
                 ceiling_photo_sigma=options.ceiling_photo_sigma or 0.0,
                 path=path_lengths(capture) if options.floor_trend else None,
                 max_std=options.floor_max_std, support=options.wall_support,
-                prior_rate=options.floor_rate_prior,
+                prior_rate=options.floor_rate_prior, range_power=options.floor_range_power,
                 **({"prior_tilt": 0.007, "prior_shift": 0.015} if options.floor_tilt else {}),
                 **({"prior_offset": floor_prior, "prior_room": floor_prior / 2,
                     "max_offset": 2 * floor_prior} if floor_prior is not None else

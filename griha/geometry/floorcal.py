@@ -203,7 +203,7 @@ def correct_photo_errors(
 
 def _rows(segments: list[WallSegment], scaled: list[WallSegment], heights: dict[str, float],
           theta: float, bins: int = 1, support: str = "points",
-          cache: dict | None = None) -> list[tuple]:
+          cache: dict | None = None, range_power: float = 0.0) -> list[tuple]:
     """Rows ``(wall, frame, o, a, weight, j_yaw, j_tilt_1, j_tilt_2)`` at delta 0.
 
     One row per bin of each photo's segment on each wall seen by two photos or more (``bins``
@@ -211,6 +211,8 @@ def _rows(segments: list[WallSegment], scaled: list[WallSegment], heights: dict[
     offset ``o``, the height ratio ``a`` and the offset's derivatives for the photo's yaw and
     tilt errors (radians). ``cache``: a dict kept between calls on the same segments and
     heights (a segment's rows depend on its wall's axis only, not on the grouping).
+    ``range_power``: each photo's rows also weigh ``(1 + a^2)^(-p/2)`` (a boundary pixel's
+    footprint across the wall grows as ``h (1 + a^2)``); 0: not at all.
     """
     fit = fit_room_rectangle(scaled, theta, support=support)
     src = {(s.frame, s.label): s for s in segments}
@@ -249,7 +251,8 @@ def _rows(segments: list[WallSegment], scaled: list[WallSegment], heights: dict[
             continue
         for fid, vals in per_frame.items():  # each photo once per wall
             for v in vals:
-                rows.append((w, fid, v[0], v[1], 1.0 / len(vals), v[2], v[3], v[4]))
+                wt = (1.0 + v[1] ** 2) ** (-0.5 * range_power) / len(vals)
+                rows.append((w, fid, v[0], v[1], wt, v[2], v[3], v[4]))
     return rows
 
 
@@ -290,6 +293,7 @@ def calibrate_floors(
     room_prior: dict[str, tuple[float, float]] | None = None,
     row_cache: dict | None = None,
     start: dict[str, float] | None = None,
+    range_power: float = 0.0,
 ) -> tuple[dict[str, float], dict[str, FloorCalibration]]:
     """Estimate per-photo floor offsets from the photos' disagreement about their rooms' walls.
 
@@ -342,6 +346,8 @@ def calibrate_floors(
             with per-photo terms, from a walls-only solve first (see the module docstring).
         row_cache: the segments' rows, kept between calls on the same segments and heights.
         start: per frame id, the offsets the walls are first grouped with (metres).
+        range_power: a photo's rows weigh ``(1 + a^2)^(-p/2)`` by its distance-to-height ratio
+            ``a`` to the wall (0: equally), see :func:`_rows`.
 
     Returns:
         ``(offsets, calibrations)``: per frame id the floor offset to apply (metres; frames of
@@ -382,7 +388,7 @@ def calibrate_floors(
             try:
                 rr = _rows(segs, scale_segments(segs, heights, offsets), heights, theta,
                            bins=tilt_bins if prior_tilt > 0 else 1, support=support,
-                           cache=row_cache)
+                           cache=row_cache, range_power=range_power)
             except RoomFitError as exc:
                 failed[room] = f"floor calibration skipped: {exc}"
                 continue

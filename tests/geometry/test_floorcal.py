@@ -6,6 +6,7 @@ import pytest
 from griha.geometry.camera import quat_from_yaw_pitch_roll
 from griha.geometry.fixtures import l_building, square_room, write_fixture_capture
 from griha.geometry.floorcal import (
+    _rows,
     calibrate_floors,
     correct_photo_errors,
     photo_error_shift,
@@ -37,11 +38,13 @@ def test_scale_segments_moves_points_radially_about_the_camera():
     assert seg.points[0, 1] == 2.0  # input unchanged
 
 
-def test_two_photos_of_a_wall_at_different_distances_give_the_offset():
+@pytest.mark.parametrize("range_power", [0.0, 4.0])
+def test_two_photos_of_a_wall_at_different_distances_give_the_offset(range_power):
     """Hand-worked: a wall at y = 3 seen from y = 0 (h = 1.5) and y = 1 (h = 1.2).
 
     With cameras 5 cm too high, the photos see it at 0 + 3 * 1.55 / 1.5 = 3.1 and
-    1 + 2 * 1.25 / 1.2 = 3.0833; the calibration must find +5 cm.
+    1 + 2 * 1.25 / 1.2 = 3.0833; the calibration must find +5 cm (exact evidence: the
+    rows' weights by range do not move it).
     """
     heights = {"a": 1.55, "b": 1.25}
     segs = []
@@ -55,9 +58,13 @@ def test_two_photos_of_a_wall_at_different_distances_give_the_offset():
             pts = np.stack([np.full(20, x * heights[fid] / h_true), np.linspace(-0.8, 2.8, 20)],
                            1)
             segs.append(segment_from_points(fid, lab, pts, np.array([0.0, cy])))
-    offsets, cals = calibrate_floors({"r": segs}, heights, 0.0)
+    offsets, cals = calibrate_floors({"r": segs}, heights, 0.0, range_power=range_power)
     assert cals["r"].applied and cals["r"].offset == pytest.approx(0.05, abs=1e-3)
     assert offsets == pytest.approx({"a": 0.05, "b": 0.05}, abs=1e-3)
+    # the rows' weights: (1 + a^2)^(-p/2), a = distance-to-height ratio to the wall
+    rows = _rows(segs, segs, heights, 0.0, range_power=range_power)
+    for _, _, _, a, wt, *_ in rows:
+        assert wt == pytest.approx((1 + a**2) ** (-range_power / 2))
 
 
 def _area_err(result, root, room):
