@@ -284,11 +284,19 @@ class PlanOptions:
             layouts give one segment per wall label, so nothing changes with them.
         wall_range_power: floor-plane: a wall's photos weigh ``(1 + r^2)^(-p/2)`` by their
             distance ``r`` from it (:func:`~griha.geometry.walls.fit_room_rectangle`'s
-            ``range_power``; 0, the default: equally).
+            ``range_power``; 0, the default: equally). Selection set (35 captures per preset,
+            ``python eval/model_plans.py --splits train val --limit 30 --variant
+            range4:wall_range_power=4``, ``results/model_plans_wall_range_{co,labs}.md``):
+            area 4.48 / 4.06 / 5.85 -> 4.44 / 4.04 / 5.78 % with 2, 4.42 / 4.03 / 5.74 % with
+            4 (classrooms / offices / labs), aspect unchanged: better everywhere by less than
+            the noise of a reported set, so not switched on (not run on the test split or
+            the benchmark floors).
         floor_range_power: floor-plane: the floor calibration's rows of a photo weigh
             ``(1 + a^2)^(-p/2)``, ``a`` its distance-to-height ratio to the wall
             (:func:`~griha.geometry.floorcal.calibrate_floors`' ``range_power``; 0, the
-            default: equally).
+            default: equally). Much worse on the selection set (the far views are the
+            calibration's leverage): 4.48 / 4.06 / 5.85 -> 5.81 / 5.80 / 6.21 % area with 2,
+            5.89 / 8.39 / 6.26 % with 4 (``results/model_plans_floor_range_{co,labs}.md``).
         upright: turn photos stored sideways or upside down (by their pose's gravity; a phone
             held in portrait whose app stores the sensor's landscape image and pose) upright
             before the networks and the boundary extraction see them (see
