@@ -487,6 +487,10 @@ class PlanOptions:
         if isinstance(self.ceiling_quantile, str) and self.ceiling_quantile != "mode":
             raise ValueError("PlanOptions.ceiling_quantile: expected a number in (0, 1) or "
                              f"'mode', got {self.ceiling_quantile!r}")
+        for name in ("wall_range_power", "floor_range_power"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
+                raise ValueError(f"PlanOptions.{name}: expected a number >= 0, got {v!r}")
         return replace(
             self,
             resplit_walls=(layout == "model") if self.resplit_walls is None

@@ -537,3 +537,11 @@ def test_label_map_extractions_are_kept_per_map_and_returned_as_copies():
     inputs.layouts["f0"] = lab.copy()  # another map under the same frame: extracted again
     _from_layout(inputs, "f0", "x", extract)
     assert len(calls) == 2
+
+
+@pytest.mark.parametrize("name", ["wall_range_power", "floor_range_power"])
+def test_range_powers_are_checked_by_name(name):
+    assert getattr(PlanOptions(**{name: 2.0}).resolved("floorplane", "model"), name) == 2.0
+    for bad in (-1.0, float("nan"), "4"):
+        with pytest.raises(ValueError, match=f"PlanOptions.{name}"):
+            PlanOptions(**{name: bad}).resolved("floorplane", "model")
