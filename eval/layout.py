@@ -124,14 +124,22 @@ def main() -> int:
                         help="run the networks at this input size instead of their own")
     parser.add_argument("--type-source", nargs="+", default=["head"], choices=["head", "maps"],
                         help="LSUN template from the room-type head, or judged from the maps")
+    parser.add_argument("--type-fit-weight", type=float, nargs="+", default=[None],
+                        help="with the head: LayoutPredictor.type_fit_weight (several: one run "
+                             "each; default: the predictor's own)")
     args = parser.parse_args()
 
     all_rows, table = [], []
-    runs = [(f"{name}" if src == "head" else f"{name} (type from maps)", path, src)
-            for name, path in _parse_weights(args.weights) for src in args.type_source]
+    runs = []
+    for name, path in _parse_weights(args.weights):
+        for src in args.type_source:
+            label = name if src == "head" else f"{name} (type from maps)"
+            for fw in (args.type_fit_weight if src == "head" else [None]):
+                runs.append((label if fw is None else f"{label}, type fit {fw:g}", path, src, fw))
     folders: set[str] = set()
-    for name, path, src in runs:
-        predictor = LayoutPredictor.from_weights(path, use_room_type_head=src == "head")
+    for name, path, src, fw in runs:
+        kw = {} if fw is None else {"type_fit_weight": fw}
+        predictor = LayoutPredictor.from_weights(path, use_room_type_head=src == "head", **kw)
         if args.input_size:
             predictor.input_size = (args.input_size[0], args.input_size[1])
         for preset in args.presets:

@@ -14,7 +14,7 @@ import torch
 from numpy.typing import NDArray
 
 from griha.models import ModelUnavailableError, default_weights
-from griha.models.layout_post import FittedLayout, fit_layout
+from griha.models.layout_post import FittedLayout, fit_layout, select_layout
 
 __all__ = ["LayoutPredictor", "LayoutPrediction"]
 
@@ -50,6 +50,9 @@ class LayoutPredictor:
         device: torch device.
         flip_tta: also run the mirrored photo and average (maps mirrored back, room-type
             probabilities averaged: LSUN room types are mirror-symmetric).
+        type_fit_weight: with the head, fit its likeliest room types and keep the best of
+            ``log p + type_fit_weight * IoU`` with the boundary maps
+            (:func:`griha.models.layout_post.select_layout`); 0: the head's argmax.
     """
 
     def __init__(
@@ -61,7 +64,12 @@ class LayoutPredictor:
         batch_size: int = 8,
         device: str | torch.device = "cpu",
         flip_tta: bool = True,
+        type_fit_weight: float = 0.0,
     ) -> None:
+        if not (isinstance(type_fit_weight, int | float) and np.isfinite(type_fit_weight)
+                and type_fit_weight >= 0):  # fmt: skip
+            raise ValueError(f"type_fit_weight must be a number >= 0, got {type_fit_weight!r}")
+        self.type_fit_weight = float(type_fit_weight)
         self.flip_tta = flip_tta
         self.net = net.to(device).eval()
         self.input_size = (int(input_size[0]), int(input_size[1]))
@@ -131,8 +139,10 @@ class LayoutPredictor:
             corner = corner.cpu().numpy()
             probs = probs.cpu().numpy()
             for k, im in enumerate(chunk):
-                rt = int(probs[k].argmax()) if self.use_room_type_head else None
-                fitted = fit_layout(boundary[k], rt)
+                if self.use_room_type_head:
+                    fitted = select_layout(boundary[k], probs[k], self.type_fit_weight)
+                else:
+                    fitted = fit_layout(boundary[k], None)
                 out.append(LayoutPrediction(fitted.label_map(im.shape[:2]), boundary[k],
                                             corner[k], probs[k], fitted))  # fmt: skip
         return out

@@ -14,6 +14,14 @@ maps:
 
 The layout corners (LSUN keypoints) are those of the fitted label map
 (:func:`griha.data.layout_targets.layout_corners`). The back end consumes the label map.
+
+Which template to fit (:func:`select_layout`): the room-type head's most probable types
+are each fitted, and the one with the best ``log p(type) + fit_weight * IoU`` is kept, where
+IoU is the soft intersection over union of the fitted layout's own boundary maps (widened as
+the training targets are) with the network's boundary maps. A template whose lines the maps
+do not show (a floor line where no wall-floor boundary was predicted) or that leaves a
+predicted boundary unexplained (a wall-wall line the head's type has no room for) scores low.
+``fit_weight`` 0 is the head's most probable type.
 """
 
 from __future__ import annotations
@@ -33,7 +41,7 @@ from griha.data.layout_targets import (
     layout_corners,
 )
 
-__all__ = ["FittedLayout", "fit_layout", "surfaces_from_maps"]
+__all__ = ["FittedLayout", "fit_layout", "fit_score", "select_layout", "surfaces_from_maps"]
 
 
 @dataclass
@@ -213,3 +221,78 @@ def fit_layout(
         ceilings.append(_horizontal_line(b[2], cols & (vv <= h * 0.8), threshold)
                         if has_ceiling else None)  # fmt: skip
     return FittedLayout(int(room_type), walls, floors, ceilings, (h, w))
+
+
+def fit_score(layout: FittedLayout, boundary: NDArray, sigma: float = 1.0) -> float:
+    """Soft IoU of a fitted layout's boundary maps with the network's boundary maps.
+
+    Args:
+        layout: a fitted layout (its map size must be the maps').
+        boundary: (3, H, W) boundary probabilities.
+        sigma: Gaussian widening of the layout's lines, pixels (the training targets').
+
+    Returns:
+        ``sum(P R) / (sum(P) + sum(R) - sum(P R))`` over all three channels, in [0, 1];
+        0 when both are empty.
+    """
+    from griha.data.layout_targets import boundary_maps
+
+    b = np.asarray(boundary, np.float64)
+    if b.shape[1:] != tuple(layout.map_size):
+        raise ValueError(f"boundary maps {b.shape[1:]} and layout {layout.map_size} differ in size")
+    r = boundary_maps(layout.label_map(), sigma).astype(np.float64)
+    inter = float((b * r).sum())
+    union = float(b.sum() + r.sum()) - inter
+    return inter / union if union > 0 else 0.0
+
+
+def select_layout(
+    boundary: NDArray,
+    probs: NDArray,
+    fit_weight: float = 0.0,
+    top_k: int = 3,
+    min_prob: float = 0.01,
+    sigma: float = 1.0,
+    threshold: float = 0.3,
+) -> FittedLayout:
+    """Fit the head's likeliest room types and keep the one the boundary maps support best.
+
+    Each candidate type ``t`` (the ``top_k`` most probable with ``p(t) >= min_prob``; always
+    at least the most probable) scores ``log p(t) + fit_weight * fit_score``; the best wins.
+
+    Args:
+        boundary: (3, H, W) boundary probabilities.
+        probs: (11,) room-type probabilities (the head's softmax).
+        fit_weight: weight of the fit's soft IoU against the log-probability (0: the head's
+            argmax, fitted once).
+        top_k: most candidates fitted.
+        min_prob: candidates below this probability are not fitted.
+        sigma: widening of the candidates' lines for the IoU, pixels.
+        threshold: passed to :func:`fit_layout`.
+
+    Returns:
+        The chosen fitted layout; ``extra["type_scores"]`` maps each candidate to its
+        ``(log p, IoU)``.
+    """
+    p = np.asarray(probs, np.float64).ravel()
+    if p.shape != (len(LSUN_ROOM_TYPES),) or not np.all(np.isfinite(p)):
+        raise ValueError(f"probs must be {len(LSUN_ROOM_TYPES)} finite room-type probabilities, "
+                         f"got shape {p.shape}")
+    if not np.isfinite(fit_weight) or fit_weight < 0:
+        raise ValueError(f"fit_weight must be a finite number >= 0, got {fit_weight!r}")
+    if top_k < 1:
+        raise ValueError(f"top_k must be at least 1, got {top_k!r}")
+    order = [int(t) for t in np.argsort(-p, kind="stable")[:top_k]]
+    if fit_weight == 0:
+        return fit_layout(boundary, order[0], threshold)
+    cands = [t for t in order if p[t] >= min_prob] or order[:1]
+    best, best_score, scores = None, -np.inf, {}
+    for t in cands:
+        lay = fit_layout(boundary, t, threshold)
+        iou = fit_score(lay, boundary, sigma)
+        logp = float(np.log(max(p[t], 1e-12)))
+        scores[t] = (logp, iou)
+        if logp + fit_weight * iou > best_score:
+            best, best_score = lay, logp + fit_weight * iou
+    best.extra["type_scores"] = scores
+    return best

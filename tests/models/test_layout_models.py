@@ -15,7 +15,7 @@ from griha.models import ModelUnavailableError
 from griha.models.layout_infer import LayoutPredictor
 from griha.models.layout_lines import manhattan_line_maps
 from griha.models.layout_module import export_layout_weights
-from griha.models.layout_post import fit_layout
+from griha.models.layout_post import fit_layout, fit_score, select_layout
 from griha.models.losses.layout import (
     LayoutLoss,
     column_boundary_loss,
@@ -114,6 +114,33 @@ def test_fit_layout_recovers_true_layout(yaw, pitch):
     assert lsun_pixel_error(big, np.kron(lab, np.ones((2, 2), np.uint8))) < 0.012
     with pytest.raises(ValueError, match=r"\(3, H, W\)"):
         fit_layout(t.boundaries[:2])
+
+
+def test_select_layout_keeps_the_type_the_maps_show():
+    lab = box_view(np.pi / 4, 0.0)  # two walls, floor and ceiling: LSUN type 5
+    t = layout_targets(lab, boundary_sigma=1.0)
+    assert t.room_type == 5
+    true_fit = fit_layout(t.boundaries, 5)
+    no_ceiling = fit_layout(t.boundaries, 4)
+    # the maps' ceiling line is unexplained by type 4's template: a lower soft IoU
+    assert fit_score(true_fit, t.boundaries) > fit_score(no_ceiling, t.boundaries) + 0.2
+    probs = np.full(11, 1e-4)
+    probs[4], probs[5] = 0.6, 0.4  # the head prefers the wrong type
+    assert select_layout(t.boundaries, probs, fit_weight=0.0).room_type == 4
+    chosen = select_layout(t.boundaries, probs, fit_weight=5.0)
+    assert chosen.room_type == 5
+    assert lsun_pixel_error(chosen.label_map(), lab) < 0.01
+    logp, iou = chosen.extra["type_scores"][5]
+    assert logp == pytest.approx(np.log(0.4)) and iou == pytest.approx(fit_score(true_fit,
+                                                                                 t.boundaries))
+    assert set(chosen.extra["type_scores"]) == {4, 5}  # the rest is below min_prob
+    assert select_layout(t.boundaries, probs, fit_weight=5.0, top_k=1).room_type == 4
+    with pytest.raises(ValueError, match="11 finite"):
+        select_layout(t.boundaries, probs[:5], fit_weight=1.0)
+    with pytest.raises(ValueError, match="fit_weight"):
+        select_layout(t.boundaries, probs, fit_weight=-1.0)
+    with pytest.raises(ValueError, match="differ in size"):
+        fit_score(true_fit, t.boundaries[:, :-1])
 
 
 def test_manhattan_line_maps_groups():
