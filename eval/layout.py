@@ -31,6 +31,27 @@ def _parse_weights(items: list[str]) -> list[tuple[str, Path | None]]:
     return out
 
 
+def _parse_post(text: str) -> tuple[str, dict[str, float]]:
+    """``"NAME:KEY=VALUE,..."`` -> ``(NAME, {KEY: float})`` for LayoutPredictor's post-processing.
+
+    >>> _parse_post("anchor:ceiling_anchor=0.5")
+    ('anchor', {'ceiling_anchor': 0.5})
+    """
+    known = ("type_fit_weight", "floor_anchor", "ceiling_anchor")
+    name, _, spec = text.partition(":")
+    out = {}
+    for item in filter(None, spec.split(",")):
+        key, eq, value = item.partition("=")
+        try:
+            if not eq or key.strip() not in known:
+                raise ValueError
+            out[key.strip()] = float(value)
+        except ValueError:
+            raise SystemExit(f"--post {text!r}: {item!r} is not KEY=NUMBER with KEY one of "
+                             f"{', '.join(known)}") from None
+    return name, out
+
+
 def evaluate(predictor, captures, limit: int | None = None) -> list[dict]:
     """Per-frame scores of one predictor over capture folders."""
     import cv2
@@ -124,21 +145,22 @@ def main() -> int:
                         help="run the networks at this input size instead of their own")
     parser.add_argument("--type-source", nargs="+", default=["head"], choices=["head", "maps"],
                         help="LSUN template from the room-type head, or judged from the maps")
-    parser.add_argument("--type-fit-weight", type=float, nargs="+", default=[None],
-                        help="with the head: LayoutPredictor.type_fit_weight (several: one run "
-                             "each; default: the predictor's own)")
+    parser.add_argument("--post", action="append", default=None, metavar="NAME:KEY=VALUE,...",
+                        help="post-processing variant: LayoutPredictor's type_fit_weight, "
+                             "floor_anchor, ceiling_anchor (repeat for several; default: the "
+                             "predictor's own)")
     args = parser.parse_args()
+    posts = [_parse_post(text) for text in (args.post or [""])]
 
     all_rows, table = [], []
     runs = []
     for name, path in _parse_weights(args.weights):
         for src in args.type_source:
             label = name if src == "head" else f"{name} (type from maps)"
-            for fw in (args.type_fit_weight if src == "head" else [None]):
-                runs.append((label if fw is None else f"{label}, type fit {fw:g}", path, src, fw))
+            for post, kw in posts:
+                runs.append((f"{label}, {post}" if post else label, path, src, kw))
     folders: set[str] = set()
-    for name, path, src, fw in runs:
-        kw = {} if fw is None else {"type_fit_weight": fw}
+    for name, path, src, kw in runs:
         predictor = LayoutPredictor.from_weights(path, use_room_type_head=src == "head", **kw)
         if args.input_size:
             predictor.input_size = (args.input_size[0], args.input_size[1])

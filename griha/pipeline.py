@@ -118,6 +118,11 @@ class PipelineError(RuntimeError):
     """The pipeline cannot run (no model available, missing inputs); the message says why."""
 
 
+#: PlanOptions field -> the layout predictor's post-processing attribute it sets.
+_LAYOUT_POST = {"layout_type_fit": "type_fit_weight", "layout_floor_anchor": "floor_anchor",
+                "layout_ceiling_anchor": "ceiling_anchor"}
+
+
 @dataclass(frozen=True)
 class PlanOptions:
     """Switches and tolerances of the back end (every step can be turned off for ablations).
@@ -297,6 +302,14 @@ class PlanOptions:
             default: equally). Much worse on the selection set (the far views are the
             calibration's leverage): 4.48 / 4.06 / 5.85 -> 5.81 / 5.80 / 6.21 % area with 2,
             5.89 / 8.39 / 6.26 % with 4 (``results/model_plans_floor_range_{co,labs}.md``).
+        layout_type_fit: with ``--layout model``, the layout predictor's ``type_fit_weight``
+            (the room-type head's likeliest templates fitted, the one the boundary maps
+            support best kept, :func:`griha.models.layout_post.select_layout`); None: the
+            predictor's default.
+        layout_floor_anchor: the layout predictor's ``floor_anchor`` (the floor lines refitted
+            through the corner maps' peaks, :func:`griha.models.layout_post.fit_layout`);
+            None: the predictor's default.
+        layout_ceiling_anchor: the same for the ceiling lines (``ceiling_anchor``).
         upright: turn photos stored sideways or upside down (by their pose's gravity; a phone
             held in portrait whose app stores the sensor's landscape image and pose) upright
             before the networks and the boundary extraction see them (see
@@ -481,6 +494,9 @@ class PlanOptions:
     wall_photo_offset: Literal["mean", "outer"] = "outer"
     wall_range_power: float = 0.0
     floor_range_power: float = 0.0
+    layout_type_fit: float | None = None
+    layout_floor_anchor: float | None = None
+    layout_ceiling_anchor: float | None = None
 
     def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
         """The options with method (and layout source) defaults filled in."""
@@ -491,6 +507,11 @@ class PlanOptions:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
                 raise ValueError(f"PlanOptions.{name}: expected a number >= 0, got {v!r}")
+        for name in _LAYOUT_POST:
+            v = getattr(self, name)
+            if v is not None and not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
+                raise ValueError(f"PlanOptions.{name}: expected a number >= 0 or None, "
+                                 f"got {v!r}")
         return replace(
             self,
             resplit_walls=(layout == "model") if self.resplit_walls is None
@@ -586,6 +607,7 @@ def stage1_key(method: str, depth: str, layout: str, doors: str, opts: PlanOptio
     """
     return (method, depth, layout, doors, opts.upright, opts.use_door_photos,
             opts.floor == "depth", opts.door_score, opts.door_photo_score,
+            tuple(getattr(opts, name) for name in _LAYOUT_POST),
             tuple(sorted((k, str(v)) for k, v in (weights or {}).items())))
 
 
@@ -878,6 +900,9 @@ def load_inputs(
             layouts[f.id] = close_unknown_gaps(lab, max(2, round(0.02 * lab.shape[0])))
     else:
         predictor = _predictor("layout", weights.get("layout"))
+        for name, attr in _LAYOUT_POST.items():
+            if getattr(opts, name) is not None:
+                setattr(predictor, attr, float(getattr(opts, name)))
         preds = predictor.predict(image_batch(layout_frames))
         for f, p in zip(layout_frames, preds, strict=True):
             lab = np.asarray(p, dtype=np.uint8)

@@ -53,6 +53,10 @@ class LayoutPredictor:
         type_fit_weight: with the head, fit its likeliest room types and keep the best of
             ``log p + type_fit_weight * IoU`` with the boundary maps
             (:func:`griha.models.layout_post.select_layout`); 0: the head's argmax.
+        floor_anchor: refit each wall's floor line with the corner maps' floor junction and
+            edge-end peaks near it, weighing this much against the line's columns
+            (:func:`griha.models.layout_post.fit_layout`); 0: boundary maps alone.
+        ceiling_anchor: the same for the ceiling lines.
     """
 
     def __init__(
@@ -65,11 +69,16 @@ class LayoutPredictor:
         device: str | torch.device = "cpu",
         flip_tta: bool = True,
         type_fit_weight: float = 0.0,
+        floor_anchor: float = 0.0,
+        ceiling_anchor: float = 0.0,
     ) -> None:
-        if not (isinstance(type_fit_weight, int | float) and np.isfinite(type_fit_weight)
-                and type_fit_weight >= 0):  # fmt: skip
-            raise ValueError(f"type_fit_weight must be a number >= 0, got {type_fit_weight!r}")
+        for name, value in (("type_fit_weight", type_fit_weight), ("floor_anchor", floor_anchor),
+                            ("ceiling_anchor", ceiling_anchor)):  # fmt: skip
+            if not (isinstance(value, int | float) and np.isfinite(value) and value >= 0):
+                raise ValueError(f"{name} must be a number >= 0, got {value!r}")
         self.type_fit_weight = float(type_fit_weight)
+        self.floor_anchor = float(floor_anchor)
+        self.ceiling_anchor = float(ceiling_anchor)
         self.flip_tta = flip_tta
         self.net = net.to(device).eval()
         self.input_size = (int(input_size[0]), int(input_size[1]))
@@ -139,10 +148,12 @@ class LayoutPredictor:
             corner = corner.cpu().numpy()
             probs = probs.cpu().numpy()
             for k, im in enumerate(chunk):
+                anchor = {"corner": corner[k], "floor_anchor": self.floor_anchor,
+                          "ceiling_anchor": self.ceiling_anchor}
                 if self.use_room_type_head:
-                    fitted = select_layout(boundary[k], probs[k], self.type_fit_weight)
+                    fitted = select_layout(boundary[k], probs[k], self.type_fit_weight, **anchor)
                 else:
-                    fitted = fit_layout(boundary[k], None)
+                    fitted = fit_layout(boundary[k], None, **anchor)
                 out.append(LayoutPrediction(fitted.label_map(im.shape[:2]), boundary[k],
                                             corner[k], probs[k], fitted))  # fmt: skip
         return out

@@ -34,6 +34,7 @@ from scipy import ndimage
 
 from griha.data.layout_targets import (
     CEILING,
+    CORNER_KINDS,
     FIRST_WALL,
     FLOOR,
     LSUN_ROOM_TYPES,
@@ -41,7 +42,14 @@ from griha.data.layout_targets import (
     layout_corners,
 )
 
-__all__ = ["FittedLayout", "fit_layout", "fit_score", "select_layout", "surfaces_from_maps"]
+__all__ = [
+    "FittedLayout",
+    "corner_peaks",
+    "fit_layout",
+    "fit_score",
+    "select_layout",
+    "surfaces_from_maps",
+]
 
 
 @dataclass
@@ -137,8 +145,8 @@ def _wall_wall_lines(ww: NDArray, n: int, threshold: float) -> list[tuple[float,
     return lines
 
 
-def _horizontal_line(bmap: NDArray, cols: NDArray[np.bool_], threshold: float):
-    """Fit ``v = m u + c`` to the per-column maxima of ``bmap`` within ``cols`` (H, W) mask."""
+def _horizontal_points(bmap: NDArray, cols: NDArray[np.bool_], threshold: float):
+    """Per-column maxima ``(u, v, score)`` of ``bmap`` within ``cols`` (H, W) mask, or None."""
     score = np.where(cols, bmap, 0.0)
     h = score.shape[0]
     v_best = score.argmax(0)
@@ -151,7 +159,55 @@ def _horizontal_line(bmap: NDArray, cols: NDArray[np.bool_], threshold: float):
     win = (np.abs(rows - v_best[None, :]) <= 3) * score
     v_sub = (win * rows).sum(0) / np.maximum(win.sum(0), 1e-9)
     u = np.nonzero(keep)[0].astype(float)
-    return _weighted_line(u, v_sub[keep], s_best[keep], huber=2.0)
+    return u, v_sub[keep], s_best[keep]
+
+
+def _horizontal_line(bmap: NDArray, cols: NDArray[np.bool_], threshold: float):
+    """Fit ``v = m u + c`` to the per-column maxima of ``bmap`` within ``cols`` (H, W) mask."""
+    pts = _horizontal_points(bmap, cols, threshold)
+    return None if pts is None else _weighted_line(*pts, huber=2.0)
+
+
+def corner_peaks(corner: NDArray, min_value: float = 0.3) -> list[NDArray[np.float64]]:
+    """Local maxima of each corner heat map, sub-pixel, as ``(u, v, value)`` rows per kind.
+
+    Args:
+        corner: (K, H, W) corner heat maps (:data:`CORNER_KINDS` channels).
+        min_value: peaks below this are dropped.
+
+    Returns:
+        Per channel an (N, 3) array: for each connected plateau of 5x5 local maxima (a
+        Gaussian centred between pixels has several equal ones), the value-weighted centroid
+        of the plateau and its 8 neighbours, and the peak value.
+    """
+    out = []
+    for m in np.asarray(corner, np.float64):
+        peak = (m == ndimage.maximum_filter(m, 5, mode="constant", cval=-1.0)) & (m >= min_value)
+        groups, n = ndimage.label(peak, structure=np.ones((3, 3)))
+        rows = []
+        for g in range(1, n + 1):
+            near = ndimage.binary_dilation(groups == g, np.ones((3, 3), bool))
+            vv, uu = np.nonzero(near)
+            wgt = m[vv, uu]
+            rows.append(((uu * wgt).sum() / wgt.sum(), (vv * wgt).sum() / wgt.sum(),
+                         m[groups == g].max()))  # fmt: skip
+        out.append(np.array(rows, np.float64).reshape(-1, 3))
+    return out
+
+
+def _anchored_line(pts, line, anchors: NDArray, weight: float, radius: float):
+    """Refit ``v = m u + c`` with the corner peaks within ``radius`` px of ``line`` added."""
+    if line is None or weight <= 0 or len(anchors) == 0:
+        return line
+    m, c = line
+    near = anchors[np.abs(anchors[:, 1] - (m * anchors[:, 0] + c)) <= radius]
+    if len(near) == 0:
+        return line
+    u, v, s = pts
+    # each anchor counts `weight` times the columns' total evidence, shared by the anchors
+    a_w = weight * s.sum() * near[:, 2] / near[:, 2].sum()
+    fit = _weighted_line(np.r_[u, near[:, 0]], np.r_[v, near[:, 1]], np.r_[s, a_w], huber=2.0)
+    return fit if fit is not None else line
 
 
 def surfaces_from_maps(boundary: NDArray, threshold: float = 0.5) -> tuple[int, bool, bool]:
@@ -181,6 +237,10 @@ def fit_layout(
     boundary: NDArray,
     room_type: int | None = None,
     threshold: float = 0.3,
+    corner: NDArray | None = None,
+    floor_anchor: float = 0.0,
+    ceiling_anchor: float = 0.0,
+    anchor_radius: float = 12.0,
 ) -> FittedLayout:
     """Fit the LSUN template of ``room_type`` to boundary maps.
 
@@ -188,6 +248,16 @@ def fit_layout(
         boundary: (3, H, W) boundary probabilities (wall-wall, wall-floor, wall-ceiling).
         room_type: LSUN type 0-10 (from the room-type head); None: judged from the maps.
         threshold: pixels below this probability do not vote in the line fits.
+        corner: (6, H, W) corner heat maps; with ``floor_anchor`` > 0, each wall's floor
+            line is refitted with the peaks of the floor junction and floor edge-end maps
+            that lie in the wall's columns (3 px of slack) and within ``anchor_radius`` px of
+            the first fit, together weighing ``floor_anchor`` times the line's own columns;
+            ``ceiling_anchor`` the same for the ceiling lines. The corner maps see where a
+            boundary leaves the image better than a line fitted to the columns and
+            extrapolated to the border.
+        floor_anchor: see ``corner``; 0: boundary maps alone.
+        ceiling_anchor: see ``corner``; 0: boundary maps alone.
+        anchor_radius: pixels.
 
     Returns:
         The fitted layout.
@@ -212,14 +282,38 @@ def fit_layout(
     near_wall_line = np.zeros((h, w), bool)
     for a, c in walls:
         near_wall_line |= np.abs(uu - (a * vv + c)) <= 2
+    anchors = {"floor": np.zeros((0, 3)), "ceiling": np.zeros((0, 3))}
+    weights = {"floor": floor_anchor, "ceiling": ceiling_anchor}
+    if corner is not None and max(weights.values()) > 0:
+        c = np.asarray(corner)
+        if c.shape != (len(CORNER_KINDS), h, w):
+            raise ValueError(f"corner maps must be ({len(CORNER_KINDS)}, {h}, {w}), "
+                             f"got {c.shape}")
+        peaks = corner_peaks(c)
+        kind = {k: i for i, k in enumerate(CORNER_KINDS)}
+        anchors = {s: np.vstack([peaks[kind[f"{s}_junction"]], peaks[kind[f"{s}_edge_end"]]])
+                   for s in ("floor", "ceiling")}  # fmt: skip
     floors: list[tuple[float, float] | None] = []
     ceilings: list[tuple[float, float] | None] = []
     for i in range(n_walls):
         cols = (wall_idx == i) & ~near_wall_line
-        floors.append(_horizontal_line(b[1], cols & (vv >= h * 0.2), threshold)
-                      if has_floor else None)  # fmt: skip
-        ceilings.append(_horizontal_line(b[2], cols & (vv <= h * 0.8), threshold)
-                        if has_ceiling else None)  # fmt: skip
+        for seen, out, ch, rows, surface in (
+            (has_floor, floors, 1, vv >= h * 0.2, "floor"),
+            (has_ceiling, ceilings, 2, vv <= h * 0.8, "ceiling"),
+        ):
+            if not seen:
+                out.append(None)
+                continue
+            pts = _horizontal_points(b[ch], cols & rows, threshold)
+            line = None if pts is None else _weighted_line(*pts, huber=2.0)
+            a = anchors[surface]
+            if line is not None and len(a):
+                # the wall's own columns, 3 px of slack: junctions sit on its wall-wall lines
+                left = walls[i - 1][0] * a[:, 1] + walls[i - 1][1] if i > 0 else -np.inf
+                right = walls[i][0] * a[:, 1] + walls[i][1] if i < len(walls) else np.inf
+                a = a[(a[:, 0] >= left - 3) & (a[:, 0] <= right + 3)]
+                line = _anchored_line(pts, line, a, weights[surface], anchor_radius)
+            out.append(line)
     return FittedLayout(int(room_type), walls, floors, ceilings, (h, w))
 
 
@@ -254,6 +348,9 @@ def select_layout(
     min_prob: float = 0.01,
     sigma: float = 1.0,
     threshold: float = 0.3,
+    corner: NDArray | None = None,
+    floor_anchor: float = 0.0,
+    ceiling_anchor: float = 0.0,
 ) -> FittedLayout:
     """Fit the head's likeliest room types and keep the one the boundary maps support best.
 
@@ -269,6 +366,9 @@ def select_layout(
         min_prob: candidates below this probability are not fitted.
         sigma: widening of the candidates' lines for the IoU, pixels.
         threshold: passed to :func:`fit_layout`.
+        corner: passed to :func:`fit_layout`.
+        floor_anchor: passed to :func:`fit_layout`.
+        ceiling_anchor: passed to :func:`fit_layout`.
 
     Returns:
         The chosen fitted layout; ``extra["type_scores"]`` maps each candidate to its
@@ -283,12 +383,14 @@ def select_layout(
     if top_k < 1:
         raise ValueError(f"top_k must be at least 1, got {top_k!r}")
     order = [int(t) for t in np.argsort(-p, kind="stable")[:top_k]]
+    fit = dict(threshold=threshold, corner=corner, floor_anchor=floor_anchor,
+               ceiling_anchor=ceiling_anchor)
     if fit_weight == 0:
-        return fit_layout(boundary, order[0], threshold)
+        return fit_layout(boundary, order[0], **fit)
     cands = [t for t in order if p[t] >= min_prob] or order[:1]
     best, best_score, scores = None, -np.inf, {}
     for t in cands:
-        lay = fit_layout(boundary, t, threshold)
+        lay = fit_layout(boundary, t, **fit)
         iou = fit_score(lay, boundary, sigma)
         logp = float(np.log(max(p[t], 1e-12)))
         scores[t] = (logp, iou)

@@ -15,7 +15,7 @@ from griha.models import ModelUnavailableError
 from griha.models.layout_infer import LayoutPredictor
 from griha.models.layout_lines import manhattan_line_maps
 from griha.models.layout_module import export_layout_weights
-from griha.models.layout_post import fit_layout, fit_score, select_layout
+from griha.models.layout_post import corner_peaks, fit_layout, fit_score, select_layout
 from griha.models.losses.layout import (
     LayoutLoss,
     column_boundary_loss,
@@ -114,6 +114,35 @@ def test_fit_layout_recovers_true_layout(yaw, pitch):
     assert lsun_pixel_error(big, np.kron(lab, np.ones((2, 2), np.uint8))) < 0.012
     with pytest.raises(ValueError, match=r"\(3, H, W\)"):
         fit_layout(t.boundaries[:2])
+
+
+def test_corner_peaks_and_anchored_lines():
+    lab = box_view(np.pi / 4, 0.0)
+    t = layout_targets(lab, boundary_sigma=1.0, corner_sigma=2.0)
+    peaks = corner_peaks(t.corner_maps)
+    # one peak per keypoint, at the keypoint (a Gaussian between pixels is a 2x2 plateau;
+    # one cut by the image border pulls its centroid inwards by half a pixel)
+    for k in range(6):
+        true = t.corners.points[t.corners.kinds == k]
+        assert len(peaks[k]) == len(true)
+        for u, v in true:
+            assert np.hypot(*(peaks[k][:, :2] - [u, v]).T).min() < 0.6
+    # furniture-like error in the left 55 columns: the floor boundary 4 px low, the
+    # ceiling boundary 4 px high; the lines' ends at the border are then off
+    b = t.boundaries.copy()
+    b[1][:, :55] = np.roll(b[1][:, :55], 4, axis=0)
+    b[2][:, :55] = np.roll(b[2][:, :55], -4, axis=0)
+    errors = []
+    for weight in (0.0, 1.0, 2.0):
+        fitted = fit_layout(b, t.room_type, corner=t.corner_maps, floor_anchor=weight,
+                            ceiling_anchor=weight)
+        errors.append(lsun_corner_error(fitted.corners().points, t.corners.points, (H, W)))
+    assert errors[0] > 0.02 and errors[1] < 0.5 * errors[0] and errors[2] < errors[1]
+    # without corner maps, or with weight 0, the fit is the boundary maps' alone
+    plain = fit_layout(b, t.room_type)
+    assert fit_layout(b, t.room_type, corner=t.corner_maps).floor_lines == plain.floor_lines
+    with pytest.raises(ValueError, match="corner maps"):
+        fit_layout(b, t.room_type, corner=t.corner_maps[:3], floor_anchor=1.0)
 
 
 def test_select_layout_keeps_the_type_the_maps_show():
