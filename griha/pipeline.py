@@ -120,7 +120,8 @@ class PipelineError(RuntimeError):
 
 #: PlanOptions field -> the layout predictor's post-processing attribute it sets.
 _LAYOUT_POST = {"layout_type_fit": "type_fit_weight", "layout_floor_anchor": "floor_anchor",
-                "layout_ceiling_anchor": "ceiling_anchor"}
+                "layout_ceiling_anchor": "ceiling_anchor",
+                "layout_floor_huber_low": "floor_huber_low"}
 
 
 @dataclass(frozen=True)
@@ -310,6 +311,9 @@ class PlanOptions:
             through the corner maps' peaks, :func:`griha.models.layout_post.fit_layout`);
             None: the predictor's default.
         layout_ceiling_anchor: the same for the ceiling lines (``ceiling_anchor``).
+        layout_floor_huber_low: the layout predictor's ``floor_huber_low`` (the floor lines'
+            Huber threshold in pixels for columns below the line); None: the predictor's
+            default.
         upright: turn photos stored sideways or upside down (by their pose's gravity; a phone
             held in portrait whose app stores the sensor's landscape image and pose) upright
             before the networks and the boundary extraction see them (see
@@ -497,6 +501,7 @@ class PlanOptions:
     layout_type_fit: float | None = None
     layout_floor_anchor: float | None = None
     layout_ceiling_anchor: float | None = None
+    layout_floor_huber_low: float | None = None
 
     def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
         """The options with method (and layout source) defaults filled in."""

@@ -57,6 +57,8 @@ class LayoutPredictor:
             edge-end peaks near it, weighing this much against the line's columns
             (:func:`griha.models.layout_post.fit_layout`); 0: boundary maps alone.
         ceiling_anchor: the same for the ceiling lines.
+        floor_huber_low: the floor lines' Huber threshold (pixels) for columns whose boundary
+            lies below the line (``fit_layout``'s); 0: 2 px on both sides, as before.
     """
 
     def __init__(
@@ -71,14 +73,17 @@ class LayoutPredictor:
         type_fit_weight: float = 0.0,
         floor_anchor: float = 0.0,
         ceiling_anchor: float = 0.0,
+        floor_huber_low: float = 0.0,
     ) -> None:
         for name, value in (("type_fit_weight", type_fit_weight), ("floor_anchor", floor_anchor),
-                            ("ceiling_anchor", ceiling_anchor)):  # fmt: skip
+                            ("ceiling_anchor", ceiling_anchor),
+                            ("floor_huber_low", floor_huber_low)):  # fmt: skip
             if not (isinstance(value, int | float) and np.isfinite(value) and value >= 0):
                 raise ValueError(f"{name} must be a number >= 0, got {value!r}")
         self.type_fit_weight = float(type_fit_weight)
         self.floor_anchor = float(floor_anchor)
         self.ceiling_anchor = float(ceiling_anchor)
+        self.floor_huber_low = float(floor_huber_low)
         self.flip_tta = flip_tta
         self.net = net.to(device).eval()
         self.input_size = (int(input_size[0]), int(input_size[1]))
@@ -149,7 +154,8 @@ class LayoutPredictor:
             probs = probs.cpu().numpy()
             for k, im in enumerate(chunk):
                 anchor = {"corner": corner[k], "floor_anchor": self.floor_anchor,
-                          "ceiling_anchor": self.ceiling_anchor}
+                          "ceiling_anchor": self.ceiling_anchor,
+                          "floor_huber_low": self.floor_huber_low or None}
                 if self.use_room_type_head:
                     fitted = select_layout(boundary[k], probs[k], self.type_fit_weight, **anchor)
                 else:

@@ -103,19 +103,27 @@ class FittedLayout:
         return layout_corners(self.label_map(size))
 
 
-def _weighted_line(x: NDArray, y: NDArray, wgt: NDArray, huber: float | None = None):
-    """Weighted least-squares ``y = s x + t`` (optionally Huber-reweighted), or None."""
+def _weighted_line(x: NDArray, y: NDArray, wgt: NDArray, huber: float | None = None,
+                   huber_pos: float | None = None):
+    """Weighted least-squares ``y = s x + t`` (optionally Huber-reweighted), or None.
+
+    ``huber_pos``: the Huber threshold for points with ``y`` above the line (positive
+    residuals) where it differs from ``huber`` (an asymmetric fit).
+    """
     if wgt.sum() <= 0 or len(x) < 2 or np.ptp(x) < 1e-6:
         return None
     wk = wgt.astype(np.float64).copy()
     s = t = 0.0
-    for _ in range(5 if huber else 1):
+    pos = huber if huber_pos is None else huber_pos
+    for _ in range(1 if not huber else 5 if pos == huber else 10):
         sw = np.sqrt(wk)
         A = np.c_[x, np.ones_like(x)] * sw[:, None]
         (s, t), *_ = np.linalg.lstsq(A, y * sw, rcond=None)
         if huber:
-            r = np.abs(y - (s * x + t))
-            wk = wgt * np.where(r <= huber, 1.0, huber / np.maximum(r, 1e-9))
+            res = y - (s * x + t)
+            k = np.where(res > 0, pos, huber)
+            r = np.abs(res)
+            wk = wgt * np.where(r <= k, 1.0, k / np.maximum(r, 1e-9))
     return float(s), float(t)
 
 
@@ -195,7 +203,8 @@ def corner_peaks(corner: NDArray, min_value: float = 0.3) -> list[NDArray[np.flo
     return out
 
 
-def _anchored_line(pts, line, anchors: NDArray, weight: float, radius: float):
+def _anchored_line(pts, line, anchors: NDArray, weight: float, radius: float,
+                   huber_pos: float | None = None):
     """Refit ``v = m u + c`` with the corner peaks within ``radius`` px of ``line`` added."""
     if line is None or weight <= 0 or len(anchors) == 0:
         return line
@@ -206,7 +215,8 @@ def _anchored_line(pts, line, anchors: NDArray, weight: float, radius: float):
     u, v, s = pts
     # each anchor counts `weight` times the columns' total evidence, shared by the anchors
     a_w = weight * s.sum() * near[:, 2] / near[:, 2].sum()
-    fit = _weighted_line(np.r_[u, near[:, 0]], np.r_[v, near[:, 1]], np.r_[s, a_w], huber=2.0)
+    fit = _weighted_line(np.r_[u, near[:, 0]], np.r_[v, near[:, 1]], np.r_[s, a_w], huber=2.0,
+                         huber_pos=huber_pos)
     return fit if fit is not None else line
 
 
@@ -241,6 +251,7 @@ def fit_layout(
     floor_anchor: float = 0.0,
     ceiling_anchor: float = 0.0,
     anchor_radius: float = 12.0,
+    floor_huber_low: float | None = None,
 ) -> FittedLayout:
     """Fit the LSUN template of ``room_type`` to boundary maps.
 
@@ -258,6 +269,10 @@ def fit_layout(
         floor_anchor: see ``corner``; 0: boundary maps alone.
         ceiling_anchor: see ``corner``; 0: boundary maps alone.
         anchor_radius: pixels.
+        floor_huber_low: the Huber threshold (pixels) of the floor lines' fits for columns
+            whose wall-floor boundary lies below the line, towards the camera (furniture along
+            a wall only ever hides its foot behind a boundary nearer the camera); None: 2 px,
+            as for the columns above it.
 
     Returns:
         The fitted layout.
@@ -305,14 +320,15 @@ def fit_layout(
                 out.append(None)
                 continue
             pts = _horizontal_points(b[ch], cols & rows, threshold)
-            line = None if pts is None else _weighted_line(*pts, huber=2.0)
+            low = floor_huber_low if surface == "floor" else None
+            line = None if pts is None else _weighted_line(*pts, huber=2.0, huber_pos=low)
             a = anchors[surface]
             if line is not None and len(a):
                 # the wall's own columns, 3 px of slack: junctions sit on its wall-wall lines
                 left = walls[i - 1][0] * a[:, 1] + walls[i - 1][1] if i > 0 else -np.inf
                 right = walls[i][0] * a[:, 1] + walls[i][1] if i < len(walls) else np.inf
                 a = a[(a[:, 0] >= left - 3) & (a[:, 0] <= right + 3)]
-                line = _anchored_line(pts, line, a, weights[surface], anchor_radius)
+                line = _anchored_line(pts, line, a, weights[surface], anchor_radius, low)
             out.append(line)
     return FittedLayout(int(room_type), walls, floors, ceilings, (h, w))
 
@@ -351,6 +367,7 @@ def select_layout(
     corner: NDArray | None = None,
     floor_anchor: float = 0.0,
     ceiling_anchor: float = 0.0,
+    floor_huber_low: float | None = None,
 ) -> FittedLayout:
     """Fit the head's likeliest room types and keep the one the boundary maps support best.
 
@@ -369,6 +386,7 @@ def select_layout(
         corner: passed to :func:`fit_layout`.
         floor_anchor: passed to :func:`fit_layout`.
         ceiling_anchor: passed to :func:`fit_layout`.
+        floor_huber_low: passed to :func:`fit_layout`.
 
     Returns:
         The chosen fitted layout; ``extra["type_scores"]`` maps each candidate to its
@@ -384,7 +402,7 @@ def select_layout(
         raise ValueError(f"top_k must be at least 1, got {top_k!r}")
     order = [int(t) for t in np.argsort(-p, kind="stable")[:top_k]]
     fit = dict(threshold=threshold, corner=corner, floor_anchor=floor_anchor,
-               ceiling_anchor=ceiling_anchor)
+               ceiling_anchor=ceiling_anchor, floor_huber_low=floor_huber_low)
     if fit_weight == 0:
         return fit_layout(boundary, order[0], **fit)
     cands = [t for t in order if p[t] >= min_prob] or order[:1]

@@ -145,6 +145,28 @@ def test_corner_peaks_and_anchored_lines():
         fit_layout(b, t.room_type, corner=t.corner_maps[:3], floor_anchor=1.0)
 
 
+def test_floor_huber_low_resists_a_hidden_foot():
+    lab = box_view(np.pi / 4, 0.0)
+    t = layout_targets(lab, boundary_sigma=1.0)
+    ref = fit_layout(t.boundaries, t.room_type)
+    b = t.boundaries.copy()
+    # a desk hides 25 of the right wall's ~56 columns: its floor boundary there 6 px lower
+    b[1][:, 80:105] = np.roll(b[1][:, 80:105], 6, axis=0)
+    uu = np.arange(72, W)
+
+    def off(line):
+        return np.abs((line[0] * uu + line[1]) - (ref.floor_lines[1][0] * uu
+                                                  + ref.floor_lines[1][1])).max()
+
+    symmetric = off(fit_layout(b, t.room_type).floor_lines[1])
+    asymmetric = off(fit_layout(b, t.room_type, floor_huber_low=0.5).floor_lines[1])
+    assert symmetric > 4.0 and asymmetric < 2.0
+    # the ceiling lines and an uncorrupted wall do not move
+    fit = fit_layout(b, t.room_type, floor_huber_low=0.5)
+    assert fit.ceiling_lines == fit_layout(b, t.room_type).ceiling_lines
+    assert off(fit_layout(t.boundaries, t.room_type, floor_huber_low=0.5).floor_lines[1]) < 0.5
+
+
 def test_select_layout_keeps_the_type_the_maps_show():
     lab = box_view(np.pi / 4, 0.0)  # two walls, floor and ceiling: LSUN type 5
     t = layout_targets(lab, boundary_sigma=1.0)
