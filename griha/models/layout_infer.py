@@ -52,7 +52,10 @@ class LayoutPredictor:
             probabilities averaged: LSUN room types are mirror-symmetric).
         type_fit_weight: with the head, fit its likeliest room types and keep the best of
             ``log p + type_fit_weight * IoU`` with the boundary maps
-            (:func:`griha.models.layout_post.select_layout`); 0: the head's argmax.
+            (:func:`griha.models.layout_post.select_layout`); 0: the head's argmax. The
+            defaults of the three post-processing weights (20, 0.25, 0.5) were chosen on the
+            val split's layout errors and the plans of 35 train + val captures per preset
+            (``results/layout_post_val.md``, ``results/model_plans_layout_post_*.md``).
         floor_anchor: refit each wall's floor line with the corner maps' floor junction and
             edge-end peaks near it, weighing this much against the line's columns
             (:func:`griha.models.layout_post.fit_layout`); 0: boundary maps alone.
@@ -70,9 +73,9 @@ class LayoutPredictor:
         batch_size: int = 8,
         device: str | torch.device = "cpu",
         flip_tta: bool = True,
-        type_fit_weight: float = 0.0,
-        floor_anchor: float = 0.0,
-        ceiling_anchor: float = 0.0,
+        type_fit_weight: float = 20.0,
+        floor_anchor: float = 0.25,
+        ceiling_anchor: float = 0.5,
         floor_huber_low: float = 0.0,
     ) -> None:
         for name, value in (("type_fit_weight", type_fit_weight), ("floor_anchor", floor_anchor),
