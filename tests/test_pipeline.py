@@ -545,3 +545,39 @@ def test_range_powers_are_checked_by_name(name):
     for bad in (-1.0, float("nan"), "4"):
         with pytest.raises(ValueError, match=f"PlanOptions.{name}"):
             PlanOptions(**{name: bad}).resolved("floorplane", "model")
+
+
+@pytest.mark.parametrize("name", ["layout_type_fit", "layout_floor_anchor",
+                                  "layout_ceiling_anchor", "layout_floor_huber_low"])
+def test_layout_post_options_are_checked_and_reach_the_predictor(name, tmp_path, monkeypatch):
+    import griha.pipeline as pipeline
+    from griha.geometry.fixtures import square_room, write_fixture_capture
+    from griha.models.layout_infer import LayoutPredictor
+
+    for bad in (-1.0, float("nan"), "4"):
+        with pytest.raises(ValueError, match=f"PlanOptions.{name}"):
+            PlanOptions(**{name: bad}).resolved("floorplane", "model")
+    attr = pipeline._LAYOUT_POST[name]
+    import inspect
+
+    assert attr in inspect.signature(LayoutPredictor).parameters  # a real predictor setting
+    root = write_fixture_capture(tmp_path / "cap", square_room(), width=160, height=120,
+                                 focal=131.25)
+    capture = read_capture(root)
+    seen = []
+
+    class Layouts:  # stands in for the network; records the post-processing it was given
+        type_fit_weight = floor_anchor = ceiling_anchor = floor_huber_low = -1.0
+
+        def predict(self, images):
+            seen.append({a: getattr(self, a) for a in pipeline._LAYOUT_POST.values()})
+            return [capture.load_layout(f) for f in capture.frames]
+
+    monkeypatch.setattr(pipeline, "_predictor", lambda kind, path=None: Layouts())
+    pipeline.load_inputs(capture, layout="model", doors="none",
+                         options=PlanOptions(**{name: 3.0}))
+    assert seen[-1][attr] == 3.0  # the option set it
+    assert all(v == -1.0 for a, v in seen[-1].items() if a != attr)  # None: left alone
+    key = pipeline.stage1_key("floorplane", "oracle", "model", "none", PlanOptions())
+    assert key != pipeline.stage1_key("floorplane", "oracle", "model", "none",
+                                      PlanOptions(**{name: 3.0}))
