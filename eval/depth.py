@@ -106,10 +106,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-sevenscenes", action="store_true")
     ap.add_argument("--out", type=Path, default=REPO / "results")
     ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--flip-tta", choices=["default", "on", "off"], default="default",
+                    help="DepthPredictor.flip_tta (default: the predictor's own)")
     args = ap.parse_args(argv)
     torch.set_num_threads(args.threads)
 
-    predictor = DepthPredictor.from_weights(args.weights)
+    predictor = DepthPredictor.from_weights(
+        args.weights, **({} if args.flip_tta == "default" else {"flip_tta": args.flip_tta == "on"}))
     rows: list[dict] = []
     t0 = time.time()
     folders = set()

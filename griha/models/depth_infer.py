@@ -87,6 +87,9 @@ class DepthPredictor:
         focal_norm: the focal length over image width the network's depth is expressed for
             (trained with ``data.focal_norm``); each photo's depth is scaled by its own
             ``(fx / W) / focal_norm`` when :meth:`predict` is given it. None: as predicted.
+        flip_tta: also run the mirrored photo and average the two outputs (the mirrored one
+            mirrored back) in the network's output space, before conversion to metres (as
+            DenseDepth's own evaluation does).
     """
 
     def __init__(
@@ -97,7 +100,9 @@ class DepthPredictor:
         batch_size: int = 8,
         device: str | torch.device = "cpu",
         focal_norm: float | None = None,
+        flip_tta: bool = False,
     ) -> None:
+        self.flip_tta = bool(flip_tta)
         self.focal_norm = focal_norm
         self.net = net.to(device).eval()
         self.norm = normalisation
@@ -107,7 +112,8 @@ class DepthPredictor:
 
     @classmethod
     def from_weights(
-        cls, path: str | Path | None = None, *, batch_size: int = 8, device: str = "cpu"
+        cls, path: str | Path | None = None, *, batch_size: int = 8, device: str = "cpu",
+        **kwargs: Any,
     ) -> DepthPredictor:
         """Load a weights file (default: the bundled ``data/weights/depth.pt``).
 
@@ -137,7 +143,7 @@ class DepthPredictor:
         net.load_state_dict({k: v.float() for k, v in blob["state_dict"].items()})
         norm = DepthNormalisation(**blob["normalisation"])
         return cls(net, norm, blob["image_size"], batch_size=batch_size, device=device,
-                   focal_norm=blob.get("focal_norm"))
+                   focal_norm=blob.get("focal_norm"), **kwargs)
 
     @torch.no_grad()
     def predict(self, images: Sequence[NDArray[np.uint8]],
@@ -172,6 +178,8 @@ class DepthPredictor:
             chunk = np.stack(batch[start : start + self.batch_size])
             x = torch.from_numpy(chunk).to(self.device).permute(0, 3, 1, 2).float() / 255.0
             y = self.net(x)
+            if self.flip_tta:
+                y = 0.5 * (y + torch.flip(self.net(torch.flip(x, dims=[3])), dims=[3]))
             y = torch.nn.functional.interpolate(y, size=(h, w), mode="bilinear",
                                                 align_corners=False)
             depth = self.norm.to_metres(y)[:, 0].float().cpu().numpy()

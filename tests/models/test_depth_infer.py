@@ -70,3 +70,25 @@ def test_focal_norm_weights_scale_each_photo_by_its_focal_length(weights, tmp_pa
     assert same == pytest.approx(base, rel=1e-5) and far == pytest.approx(2 * base, rel=1e-5)
     with pytest.raises(ValueError, match="focal: expected 1 values"):
         focal.predict([img], focal=[0.75, 0.75])
+
+
+def test_flip_tta_is_mirror_consistent_and_averages():
+    class Ramp(torch.nn.Module):  # not mirror-symmetric: output grows to the right
+        def forward(self, x):
+            ramp = torch.linspace(0.0, 1.0, x.shape[3])[None, None, None, :]
+            return 2.0 + 20.0 * x[:, :1] * ramp
+
+    norm = DepthNormalisation("inverse", 0.1, 10.0)
+    rng = np.random.default_rng(1)
+    img = rng.integers(0, 255, (48, 64, 3), dtype=np.uint8)
+    plain = DepthPredictor(Ramp(), norm, (64, 48))
+    tta = DepthPredictor(Ramp(), norm, (64, 48), flip_tta=True)
+    a = tta.predict([img])[0]
+    mirrored = tta.predict([img[:, ::-1].copy()])[0][:, ::-1]
+    np.testing.assert_allclose(a, mirrored, rtol=1e-5)  # the mirror gives the mirror
+    # the outputs (max_depth / depth) are averaged: by hand for the ramp
+    ramp = np.linspace(0.0, 1.0, 64)[None, :]
+    g = img[:, :, 0] / 255.0
+    y = 0.5 * ((2.0 + 20.0 * g * ramp) + (2.0 + 20.0 * g * ramp[:, ::-1]))
+    np.testing.assert_allclose(a, np.clip(10.0 / y, 0.1, 10.0), rtol=1e-4)
+    assert not np.allclose(a, plain.predict([img])[0])
