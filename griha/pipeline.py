@@ -37,6 +37,7 @@ from griha.geometry.boundary import (
     floor_boundary_pixels,
     wall_wall_edges,
 )
+from griha.geometry.camera import world_to_plan
 from griha.geometry.ceiling import (
     ceiling_lower_boundary,
     fill_from_ceiling,
@@ -66,6 +67,7 @@ from griha.geometry.polygons import (
     align_to_boundary,
     ensure_ccw,
     make_shared_walls_consistent,
+    points_inside,
     polygon_from_corners,
     regularise_polygon,
     snap_collinear,
@@ -374,6 +376,11 @@ class PlanOptions:
         ceiling_passes: ``ceiling_refine``: passes in all, the first one included (each
             later one re-measures the ceiling height with the heights the one before
             calibrated).
+        ceiling_refine_guard: ``ceiling_refine``: a room whose polygon contained all of its
+            own cameras (by this many metres) before the later passes and does not after them
+            keeps the polygon of the first pass, with a warning: a room holds the cameras
+            that photographed it, and walls taken from a tilted wall-ceiling boundary can
+            cut through it. None: off.
         ceiling_level: floor-plane with the floor calibration: each photo's floor/ceiling
             pairs measure the ceiling's height above the floor with the photo's camera
             height, and the calibration holds every photo to one ceiling height for the
@@ -484,6 +491,7 @@ class PlanOptions:
     ceiling_fill: Literal["off", "photos", "columns"] | None = None
     ceiling_refine: bool | None = None
     ceiling_passes: int = 2
+    ceiling_refine_guard: float | None = 0.1
     ceiling_level: bool = True
     ceiling_storey: float | None = None
     ceiling_quantile: float | Literal["mode"] = "mode"
@@ -1484,6 +1492,38 @@ def _room_segments(
     return segs
 
 
+def _guard_refined_rooms(capture: Capture, before: list[RoomReport], after: list[RoomReport],
+                         margin: float) -> list[RoomReport]:
+    """``after``, with a room that lost its own cameras taken back from ``before``.
+
+    A room's cameras (its frames' positions in the plan) must lie inside its polygon by more
+    than ``margin`` metres; a room whose ``before`` polygon passes and whose ``after`` one
+    does not keeps ``before``'s report, with a warning.
+    """
+    cams: dict[str, list[NDArray[np.float64]]] = {}
+    for f in capture.frames:
+        cams.setdefault(f.room, []).append(world_to_plan(f.pose.t))
+    first = {r.id: r for r in before}
+
+    def outside(report: RoomReport) -> int:
+        from shapely.geometry import Polygon
+
+        pts = np.array(cams.get(report.id, []), np.float64).reshape(-1, 2)
+        return int((~points_inside(pts, Polygon(report.polygon), on_tolerance=margin)).sum())
+
+    out = []
+    for r in after:
+        b = first.get(r.id)
+        if (r.polygon is not None and b is not None and b.polygon is not None
+                and outside(b) == 0 and (n := outside(r)) > 0):  # fmt: skip
+            b.warnings.append(f"room {r.id!r}: walls from the ceiling left {n} of its own "
+                              f"cameras outside it (or within {margin:g} m of a wall); kept "
+                              "the walls of the first pass")
+            r = b
+        out.append(r)
+    return out
+
+
 def solve_rooms(
     capture: Capture, obs: dict[str, FrameObservation], method: Method, options: PlanOptions,
     *, calibrate_floor: bool | None = None, theta: float | None = None,
@@ -1781,6 +1821,7 @@ def make_plan(
         # wall-ceiling boundary is several times more precise than the wall-floor one), and
         # the floor calibration removes what is left.
         earlier: dict[str, float] = {}  # room -> floor offset applied by the earlier passes
+        first_pass = list(reports)
         for _ in range(max(1, opts.ceiling_passes - 1)):
             for r in reports:
                 if r.floor is not None and r.floor.applied:
@@ -1797,6 +1838,9 @@ def make_plan(
         for r in reports:  # the reports give the total offset of all passes
             if r.floor is not None and r.id in earlier:
                 r.floor.offset += earlier[r.id]
+        if opts.ceiling_refine_guard is not None:
+            reports = _guard_refined_rooms(capture, first_pass, reports,
+                                           opts.ceiling_refine_guard)
     warnings = pre_warnings + warnings
     door_ests = (place_doors(capture, inputs, reports, method, obs, theta,
                              register=opts.register_doors) if doors != "none" else [])

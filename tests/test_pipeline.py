@@ -581,3 +581,29 @@ def test_layout_post_options_are_checked_and_reach_the_predictor(name, tmp_path,
     key = pipeline.stage1_key("floorplane", "oracle", "model", "none", PlanOptions())
     assert key != pipeline.stage1_key("floorplane", "oracle", "model", "none",
                                       PlanOptions(**{name: 3.0}))
+
+
+def test_refine_guard_keeps_a_room_that_would_lose_its_cameras(tmp_path):
+    import griha.pipeline as pipeline
+    from griha.geometry.camera import world_to_plan
+    from griha.geometry.fixtures import square_room, write_fixture_capture
+
+    capture = read_capture(write_fixture_capture(tmp_path / "cap", square_room(), width=160,
+                                                 height=120, focal=131.25))
+    cams = np.array([world_to_plan(f.pose.t) for f in capture.frames])
+    assert cams[:, 0].min() > 0.1 and cams[:, 0].max() < 3.9  # all inside the 4 x 3 m room
+    square = np.array([[0, 0], [4, 0], [4, 3], [0, 3]], float)
+    before = pipeline.RoomReport("room", square, [])
+    # a refinement that moves the right wall to x = 2: some cameras are outside now
+    cut = pipeline.RoomReport("room", np.array([[0, 0], [2, 0], [2, 3], [0, 3]], float), [])
+    n_out = int((cams[:, 0] >= 2.0 - 0.1).sum())
+    assert n_out > 0
+    kept = pipeline._guard_refined_rooms(capture, [before], [cut], 0.1)
+    assert kept[0] is before
+    assert any(f"left {n_out} of its own cameras outside" in w for w in before.warnings)
+    # a refinement that keeps the cameras inside stands
+    grown = pipeline.RoomReport("room", square * 1.05, [])
+    assert pipeline._guard_refined_rooms(capture, [before], [grown], 0.1)[0] is grown
+    # a first pass that already failed the test is no better: the refinement stands
+    bad = pipeline.RoomReport("room", np.array([[0, 0], [1, 0], [1, 3], [0, 3]], float), [])
+    assert pipeline._guard_refined_rooms(capture, [bad], [cut], 0.1)[0] is cut
