@@ -37,7 +37,8 @@ def _parse_post(text: str) -> tuple[str, dict[str, float]]:
     >>> _parse_post("anchor:ceiling_anchor=0.5")
     ('anchor', {'ceiling_anchor': 0.5})
     """
-    known = ("type_fit_weight", "floor_anchor", "ceiling_anchor", "floor_huber_low")
+    known = ("type_fit_weight", "floor_anchor", "ceiling_anchor", "floor_huber_low",
+             "anchor_radius", "anchor_min")
     name, _, spec = text.partition(":")
     out = {}
     for item in filter(None, spec.split(",")):
@@ -147,8 +148,8 @@ def main() -> int:
                         help="LSUN template from the room-type head, or judged from the maps")
     parser.add_argument("--post", action="append", default=None, metavar="NAME:KEY=VALUE,...",
                         help="post-processing variant: LayoutPredictor's type_fit_weight, "
-                             "floor_anchor, ceiling_anchor, floor_huber_low (repeat for "
-                             "several; default: the predictor's own)")
+                             "floor_anchor, ceiling_anchor, floor_huber_low, anchor_radius, "
+                             "anchor_min (repeat for several; default: the predictor's own)")
     args = parser.parse_args()
     posts = [_parse_post(text) for text in (args.post or [""])]
 

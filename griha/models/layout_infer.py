@@ -62,6 +62,8 @@ class LayoutPredictor:
         ceiling_anchor: the same for the ceiling lines.
         floor_huber_low: the floor lines' Huber threshold (pixels) for columns whose boundary
             lies below the line (``fit_layout``'s); 0: 2 px on both sides, as before.
+        anchor_radius: pixels; corner peaks farther from a line's first fit are not anchors.
+        anchor_min: corner peaks below this value are not anchors.
     """
 
     def __init__(
@@ -77,16 +79,22 @@ class LayoutPredictor:
         floor_anchor: float = 0.25,
         ceiling_anchor: float = 0.5,
         floor_huber_low: float = 0.0,
+        anchor_radius: float = 12.0,
+        anchor_min: float = 0.3,
     ) -> None:
         for name, value in (("type_fit_weight", type_fit_weight), ("floor_anchor", floor_anchor),
                             ("ceiling_anchor", ceiling_anchor),
-                            ("floor_huber_low", floor_huber_low)):  # fmt: skip
+                            ("floor_huber_low", floor_huber_low),
+                            ("anchor_radius", anchor_radius),
+                            ("anchor_min", anchor_min)):  # fmt: skip
             if not (isinstance(value, int | float) and np.isfinite(value) and value >= 0):
                 raise ValueError(f"{name} must be a number >= 0, got {value!r}")
         self.type_fit_weight = float(type_fit_weight)
         self.floor_anchor = float(floor_anchor)
         self.ceiling_anchor = float(ceiling_anchor)
         self.floor_huber_low = float(floor_huber_low)
+        self.anchor_radius = float(anchor_radius)
+        self.anchor_min = float(anchor_min)
         self.flip_tta = flip_tta
         self.net = net.to(device).eval()
         self.input_size = (int(input_size[0]), int(input_size[1]))
@@ -158,7 +166,8 @@ class LayoutPredictor:
             for k, im in enumerate(chunk):
                 anchor = {"corner": corner[k], "floor_anchor": self.floor_anchor,
                           "ceiling_anchor": self.ceiling_anchor,
-                          "floor_huber_low": self.floor_huber_low or None}
+                          "floor_huber_low": self.floor_huber_low or None,
+                          "anchor_radius": self.anchor_radius, "anchor_min": self.anchor_min}
                 if self.use_room_type_head:
                     fitted = select_layout(boundary[k], probs[k], self.type_fit_weight, **anchor)
                 else:

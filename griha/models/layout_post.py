@@ -213,8 +213,9 @@ def _anchored_line(pts, line, anchors: NDArray, weight: float, radius: float,
     if len(near) == 0:
         return line
     u, v, s = pts
-    # each anchor counts `weight` times the columns' total evidence, shared by the anchors
-    a_w = weight * s.sum() * near[:, 2] / near[:, 2].sum()
+    # anchors count `weight` times the columns' total evidence, each by its peak value
+    # (so a weak peak pulls less), shared where their values add up to more than 1
+    a_w = weight * s.sum() * near[:, 2] / max(1.0, near[:, 2].sum())
     fit = _weighted_line(np.r_[u, near[:, 0]], np.r_[v, near[:, 1]], np.r_[s, a_w], huber=2.0,
                          huber_pos=huber_pos)
     return fit if fit is not None else line
@@ -251,6 +252,7 @@ def fit_layout(
     floor_anchor: float = 0.0,
     ceiling_anchor: float = 0.0,
     anchor_radius: float = 12.0,
+    anchor_min: float = 0.3,
     floor_huber_low: float | None = None,
 ) -> FittedLayout:
     """Fit the LSUN template of ``room_type`` to boundary maps.
@@ -262,13 +264,15 @@ def fit_layout(
         corner: (6, H, W) corner heat maps; with ``floor_anchor`` > 0, each wall's floor
             line is refitted with the peaks of the floor junction and floor edge-end maps
             that lie in the wall's columns (3 px of slack) and within ``anchor_radius`` px of
-            the first fit, together weighing ``floor_anchor`` times the line's own columns;
+            the first fit, weighing ``floor_anchor`` times the line's own columns times the
+            peak's value (peaks whose values add up to more than 1 share that weight);
             ``ceiling_anchor`` the same for the ceiling lines. The corner maps see where a
             boundary leaves the image better than a line fitted to the columns and
             extrapolated to the border.
         floor_anchor: see ``corner``; 0: boundary maps alone.
         ceiling_anchor: see ``corner``; 0: boundary maps alone.
         anchor_radius: pixels.
+        anchor_min: corner-map peaks below this value are not anchors.
         floor_huber_low: the Huber threshold (pixels) of the floor lines' fits for columns
             whose wall-floor boundary lies below the line, towards the camera (furniture along
             a wall only ever hides its foot behind a boundary nearer the camera); None: 2 px,
@@ -304,7 +308,7 @@ def fit_layout(
         if c.shape != (len(CORNER_KINDS), h, w):
             raise ValueError(f"corner maps must be ({len(CORNER_KINDS)}, {h}, {w}), "
                              f"got {c.shape}")
-        peaks = corner_peaks(c)
+        peaks = corner_peaks(c, anchor_min)
         kind = {k: i for i, k in enumerate(CORNER_KINDS)}
         anchors = {s: np.vstack([peaks[kind[f"{s}_junction"]], peaks[kind[f"{s}_edge_end"]]])
                    for s in ("floor", "ceiling")}  # fmt: skip
@@ -368,6 +372,8 @@ def select_layout(
     floor_anchor: float = 0.0,
     ceiling_anchor: float = 0.0,
     floor_huber_low: float | None = None,
+    anchor_radius: float = 12.0,
+    anchor_min: float = 0.3,
 ) -> FittedLayout:
     """Fit the head's likeliest room types and keep the one the boundary maps support best.
 
@@ -387,6 +393,8 @@ def select_layout(
         floor_anchor: passed to :func:`fit_layout`.
         ceiling_anchor: passed to :func:`fit_layout`.
         floor_huber_low: passed to :func:`fit_layout`.
+        anchor_radius: passed to :func:`fit_layout`.
+        anchor_min: passed to :func:`fit_layout`.
 
     Returns:
         The chosen fitted layout; ``extra["type_scores"]`` maps each candidate to its
@@ -402,7 +410,8 @@ def select_layout(
         raise ValueError(f"top_k must be at least 1, got {top_k!r}")
     order = [int(t) for t in np.argsort(-p, kind="stable")[:top_k]]
     fit = dict(threshold=threshold, corner=corner, floor_anchor=floor_anchor,
-               ceiling_anchor=ceiling_anchor, floor_huber_low=floor_huber_low)
+               ceiling_anchor=ceiling_anchor, floor_huber_low=floor_huber_low,
+               anchor_radius=anchor_radius, anchor_min=anchor_min)
     if fit_weight == 0:
         return fit_layout(boundary, order[0], **fit)
     cands = [t for t in order if p[t] >= min_prob] or order[:1]
