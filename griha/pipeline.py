@@ -381,10 +381,6 @@ class PlanOptions:
             keeps the polygon of the first pass, with a warning: a room holds the cameras
             that photographed it, and walls taken from a tilted wall-ceiling boundary can
             cut through it. None: off.
-        wall_beyond_cameras: floor-plane: where a side of a room has several candidate walls,
-            only those at least this many metres beyond all of its cameras compete
-            (:func:`~griha.geometry.walls.fit_room_rectangle`'s ``beyond_cameras``); None:
-            all of them.
         ceiling_level: floor-plane with the floor calibration: each photo's floor/ceiling
             pairs measure the ceiling's height above the floor with the photo's camera
             height, and the calibration holds every photo to one ceiling height for the
@@ -496,7 +492,6 @@ class PlanOptions:
     ceiling_refine: bool | None = None
     ceiling_passes: int = 2
     ceiling_refine_guard: float | None = 0.1
-    wall_beyond_cameras: float | None = None
     ceiling_level: bool = True
     ceiling_storey: float | None = None
     ceiling_quantile: float | Literal["mode"] = "mode"
@@ -1610,8 +1605,7 @@ def solve_rooms(
                                 corner_adjust=bool(options.corner_adjust),
                                 ray_sd=options.corner_ray_sd, wall_sd=options.corner_wall_sd,
                                 photo_offset=options.wall_photo_offset,
-                                range_power=options.wall_range_power,
-                                beyond_cameras=options.wall_beyond_cameras)
+                                range_power=options.wall_range_power)
                 try:
                     fit = fit_room_rectangle(segs, theta,
                                              fill_missing=bool(options.resplit_walls),

@@ -206,7 +206,6 @@ def fit_room_rectangle(
     ray_sd: float = 0.01,
     photo_offset: Literal["mean", "outer"] = "mean",
     range_power: float = 0.0,
-    beyond_cameras: float | None = None,
 ) -> RoomFit:
     """Fit a rectangular room to all of its photos' wall segments together.
 
@@ -257,9 +256,6 @@ def fit_room_rectangle(
             median point; with ``"mean"`` the mean over its segments): a boundary pixel's
             footprint on the floor grows as ``r^2``, so far views measure a wall less well.
             0: every photo weighs the same.
-        beyond_cameras: metres, ``support="points"``: where a side has several candidate
-            walls, only those at least this far beyond every camera on that side compete
-            (a room holds the cameras that photographed it), unless none is; None: all.
 
     Returns:
         The :class:`RoomFit`.
@@ -323,15 +319,6 @@ def fit_room_rectangle(
                     cands.append((sup, mean_off, g))
                 if not cands:
                     continue
-                if beyond_cameras is not None and len(cands) > 1:
-                    cam_c = to_manhattan(cams, theta)[:, 1 - ax]
-                    edge = cam_c.max() if side > 0 else cam_c.min()
-                    outside = [c for c in cands if (c[1] - edge) * side >= beyond_cameras]
-                    if outside and len(outside) < len(cands):
-                        warnings.append(
-                            f"{names[(ax, side)]} side: {len(cands) - len(outside)} candidate "
-                            "wall(s) between the room's cameras passed over")
-                        cands = outside
                 if len(cands) > 1:
                     warnings.append(
                         f"{names[(ax, side)]} side: {len(cands)} candidate walls; the room is "

@@ -217,21 +217,3 @@ def test_one_photo_far_off_against_four_that_agree(support, right_x):
     fit = fit_room_rectangle(segs, 0.0, support=support)
     xs = sorted({round(float(x), 6) for x in fit.polygon[:, 0]})
     assert xs == [0.0, right_x]
-
-
-def test_beyond_cameras_passes_over_a_candidate_wall_between_the_cameras():
-    # a long spurious run at x = 2.8 (a bench's foot, say) outvotes the right wall at x = 4,
-    # but a photo was taken from x = 3.2: the room's right wall cannot be at 2.8
-    segs = _segments()
-    segs.append(segment_from_points("f4", 3, _wall((4.0, 0.5), (4.0, 2.5)), np.array([3.2, 1.5])))
-    segs.append(segment_from_points("f0", 9, _wall((2.8, 0.2), (2.8, 2.8), n=300),
-                                    np.array([2.0, 1.5])))
-    plain = fit_room_rectangle(segs, 0.0)
-    assert plain.polygon[:, 0].max() == pytest.approx(2.8)
-    fit = fit_room_rectangle(segs, 0.0, beyond_cameras=0.1)
-    assert fit.polygon[:, 0].max() == pytest.approx(4.0)
-    assert any("right side: 1 candidate wall(s) between the room's cameras" in w
-               for w in fit.warnings)
-    # with a margin no candidate meets, all compete again (the most points win)
-    assert fit_room_rectangle(segs, 0.0, beyond_cameras=1.0).polygon[:, 0].max() == \
-        pytest.approx(2.8)
