@@ -71,6 +71,11 @@ def configure(parser: argparse.ArgumentParser) -> None:
                    help="floorplane with --ceiling-rescue: after the floor calibration, take "
                         "every wall the wall-ceiling boundary shows from it and calibrate again "
                         "(default: on for model layouts)")
+    g.add_argument("--layout-post", action=argparse.BooleanOptionalAction, default=True,
+                   help="with --layout model: the template the boundary maps support and the "
+                        "lines through the corner maps' peaks (LayoutPredictor's defaults); "
+                        "--no-layout-post: the room-type head's template fitted to the "
+                        "boundary maps alone (default: on)")
     g.add_argument("--upright", action=argparse.BooleanOptionalAction, default=True,
                    help="turn photos stored sideways or upside down upright by their poses' "
                         "gravity before anything looks at them (default: on)")
@@ -295,7 +300,10 @@ def _options(args: argparse.Namespace):
                        shared_walls=args.shared_walls, floor=args.floor,
                        manhattan=args.manhattan, wall_support=args.wall_support,
                        ceiling_rescue=args.ceiling_rescue, ceiling_refine=args.ceiling_refine,
-                       upright=args.upright)
+                       upright=args.upright,
+                       **({} if args.layout_post else {"layout_type_fit": 0.0,
+                                                       "layout_floor_anchor": 0.0,
+                                                       "layout_ceiling_anchor": 0.0}))
 
 
 def plan_one(capture_dir: Path, out_dir: Path, method: str, depth: str, layout: str,

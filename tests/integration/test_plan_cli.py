@@ -56,8 +56,11 @@ def test_plan_tiny_synthetic_capture(synth_capture, tmp_path, capsys):
 def test_back_end_switches_reach_the_pipeline(synth_capture, tmp_path):
     out = tmp_path / "out"
     assert main(["plan", str(synth_capture), "--out", str(out), *ORACLE, "--manhattan", "lines",
-                 "--wall-support", "consensus", "--ceiling-rescue", "--ceiling-refine"]) == 0
+                 "--wall-support", "consensus", "--ceiling-rescue", "--ceiling-refine",
+                 "--no-layout-post"]) == 0
     report = json.loads((out / "report.json").read_text())
+    assert report["options"]["layout_type_fit"] == 0.0
+    assert report["options"]["layout_floor_anchor"] == 0.0
     assert report["options"]["manhattan"] == "lines"
     assert report["options"]["wall_support"] == "consensus"
     assert report["options"]["ceiling_rescue"] is True
