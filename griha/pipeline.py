@@ -380,7 +380,10 @@ class PlanOptions:
             own cameras (by this many metres) before the later passes and does not after them
             keeps the polygon of the first pass, with a warning: a room holds the cameras
             that photographed it, and walls taken from a tilted wall-ceiling boundary can
-            cut through it. None: off.
+            cut through it. None: off. Found on benchmark floor classrooms 900013, whose
+            84 m² room the refinement cut to 27 m² (36.3 -> 4.0 % area with the guard); it
+            triggers nowhere else among the 45 benchmark floors of Table 3 and the 105
+            selection captures (``results/model_plans_layout_post_guard_*.md``).
         ceiling_level: floor-plane with the floor calibration: each photo's floor/ceiling
             pairs measure the ceiling's height above the floor with the photo's camera
             height, and the calibration holds every photo to one ceiling height for the
@@ -520,7 +523,7 @@ class PlanOptions:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
                 raise ValueError(f"PlanOptions.{name}: expected a number >= 0, got {v!r}")
-        for name in _LAYOUT_POST:
+        for name in (*_LAYOUT_POST, "ceiling_refine_guard"):
             v = getattr(self, name)
             if v is not None and not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
                 raise ValueError(f"PlanOptions.{name}: expected a number >= 0 or None, "

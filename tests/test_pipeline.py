@@ -598,6 +598,9 @@ def test_refine_guard_keeps_a_room_that_would_lose_its_cameras(tmp_path):
     cut = pipeline.RoomReport("room", np.array([[0, 0], [2, 0], [2, 3], [0, 3]], float), [])
     n_out = int((cams[:, 0] >= 2.0 - 0.1).sum())
     assert n_out > 0
+    for bad in (-0.1, float("nan"), "0.1"):
+        with pytest.raises(ValueError, match="PlanOptions.ceiling_refine_guard"):
+            PlanOptions(ceiling_refine_guard=bad).resolved("floorplane", "model")
     kept = pipeline._guard_refined_rooms(capture, [before], [cut], 0.1)
     assert kept[0] is before
     assert any(f"left {n_out} of its own cameras outside" in w for w in before.warnings)
