@@ -26,7 +26,9 @@ predicted boundary unexplained (a wall-wall line the head's type has no room for
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -281,26 +283,29 @@ def fit_layout(
     Returns:
         The fitted layout.
     """
+    return _prepare_fit(_check_boundary(boundary), threshold, corner, floor_anchor,
+                        ceiling_anchor, anchor_radius, anchor_min, floor_huber_low)(room_type)
+
+
+def _check_boundary(boundary: NDArray) -> NDArray[np.float64]:
     b = np.asarray(boundary, np.float64)
     if b.ndim != 3 or b.shape[0] != 3:
         raise ValueError(f"boundary maps must be (3, H, W), got {b.shape}")
-    _, h, w = b.shape
-    if room_type is None or room_type not in LSUN_ROOM_TYPES:
-        n_walls, has_floor, has_ceiling = surfaces_from_maps(b)
-        from griha.data.layout_targets import room_type_from_surfaces
+    return b
 
-        room_type = room_type_from_surfaces(n_walls, has_floor, has_ceiling)
-    else:
-        n_walls, has_floor, has_ceiling, _ = LSUN_ROOM_TYPES[int(room_type)]
-    walls = _wall_wall_lines(b[0], n_walls - 1, threshold)
-    vv, uu = np.mgrid[0:h, 0:w]
-    wall_idx = np.zeros((h, w), np.int64)
-    for a, c in walls:
-        wall_idx += uu > a * vv + c
-    # Keep the fits of each wall away from the blurred junction at the wall-wall lines.
-    near_wall_line = np.zeros((h, w), bool)
-    for a, c in walls:
-        near_wall_line |= np.abs(uu - (a * vv + c)) <= 2
+
+def _prepare_fit(
+    b: NDArray[np.float64],
+    threshold: float = 0.3,
+    corner: NDArray | None = None,
+    floor_anchor: float = 0.0,
+    ceiling_anchor: float = 0.0,
+    anchor_radius: float = 12.0,
+    anchor_min: float = 0.3,
+    floor_huber_low: float | None = None,
+) -> Callable[[int | None], FittedLayout]:
+    """:func:`fit_layout` for any room type of one photo, its corner peaks found once."""
+    _, h, w = b.shape
     anchors = {"floor": np.zeros((0, 3)), "ceiling": np.zeros((0, 3))}
     weights = {"floor": floor_anchor, "ceiling": ceiling_anchor}
     if corner is not None and max(weights.values()) > 0:
@@ -312,29 +317,49 @@ def fit_layout(
         kind = {k: i for i, k in enumerate(CORNER_KINDS)}
         anchors = {s: np.vstack([peaks[kind[f"{s}_junction"]], peaks[kind[f"{s}_edge_end"]]])
                    for s in ("floor", "ceiling")}  # fmt: skip
-    floors: list[tuple[float, float] | None] = []
-    ceilings: list[tuple[float, float] | None] = []
-    for i in range(n_walls):
-        cols = (wall_idx == i) & ~near_wall_line
-        for seen, out, ch, rows, surface in (
-            (has_floor, floors, 1, vv >= h * 0.2, "floor"),
-            (has_ceiling, ceilings, 2, vv <= h * 0.8, "ceiling"),
-        ):
-            if not seen:
-                out.append(None)
-                continue
-            pts = _horizontal_points(b[ch], cols & rows, threshold)
-            low = floor_huber_low if surface == "floor" else None
-            line = None if pts is None else _weighted_line(*pts, huber=2.0, huber_pos=low)
-            a = anchors[surface]
-            if line is not None and len(a):
-                # the wall's own columns, 3 px of slack: junctions sit on its wall-wall lines
-                left = walls[i - 1][0] * a[:, 1] + walls[i - 1][1] if i > 0 else -np.inf
-                right = walls[i][0] * a[:, 1] + walls[i][1] if i < len(walls) else np.inf
-                a = a[(a[:, 0] >= left - 3) & (a[:, 0] <= right + 3)]
-                line = _anchored_line(pts, line, a, weights[surface], anchor_radius, low)
-            out.append(line)
-    return FittedLayout(int(room_type), walls, floors, ceilings, (h, w))
+    vv, uu = np.mgrid[0:h, 0:w]
+
+    def fit(room_type: int | None) -> FittedLayout:
+        if room_type is None or room_type not in LSUN_ROOM_TYPES:
+            n_walls, has_floor, has_ceiling = surfaces_from_maps(b)
+            from griha.data.layout_targets import room_type_from_surfaces
+
+            room_type = room_type_from_surfaces(n_walls, has_floor, has_ceiling)
+        else:
+            n_walls, has_floor, has_ceiling, _ = LSUN_ROOM_TYPES[int(room_type)]
+        walls = _wall_wall_lines(b[0], n_walls - 1, threshold)
+        wall_idx = np.zeros((h, w), np.int64)
+        for a, c in walls:
+            wall_idx += uu > a * vv + c
+        # Keep the fits of each wall away from the blurred junction at the wall-wall lines.
+        near_wall_line = np.zeros((h, w), bool)
+        for a, c in walls:
+            near_wall_line |= np.abs(uu - (a * vv + c)) <= 2
+        floors: list[tuple[float, float] | None] = []
+        ceilings: list[tuple[float, float] | None] = []
+        for i in range(n_walls):
+            cols = (wall_idx == i) & ~near_wall_line
+            for seen, out, ch, rows, surface in (
+                (has_floor, floors, 1, vv >= h * 0.2, "floor"),
+                (has_ceiling, ceilings, 2, vv <= h * 0.8, "ceiling"),
+            ):
+                if not seen:
+                    out.append(None)
+                    continue
+                pts = _horizontal_points(b[ch], cols & rows, threshold)
+                low = floor_huber_low if surface == "floor" else None
+                line = None if pts is None else _weighted_line(*pts, huber=2.0, huber_pos=low)
+                a = anchors[surface]
+                if line is not None and len(a):
+                    # the wall's own columns, 3 px of slack: junctions sit on its wall-wall lines
+                    left = walls[i - 1][0] * a[:, 1] + walls[i - 1][1] if i > 0 else -np.inf
+                    right = walls[i][0] * a[:, 1] + walls[i][1] if i < len(walls) else np.inf
+                    a = a[(a[:, 0] >= left - 3) & (a[:, 0] <= right + 3)]
+                    line = _anchored_line(pts, line, a, weights[surface], anchor_radius, low)
+                out.append(line)
+        return FittedLayout(int(room_type), walls, floors, ceilings, (h, w))
+
+    return fit
 
 
 def fit_score(layout: FittedLayout, boundary: NDArray, sigma: float = 1.0) -> float:
@@ -367,13 +392,7 @@ def select_layout(
     top_k: int = 3,
     min_prob: float = 0.01,
     sigma: float = 1.0,
-    threshold: float = 0.3,
-    corner: NDArray | None = None,
-    floor_anchor: float = 0.0,
-    ceiling_anchor: float = 0.0,
-    floor_huber_low: float | None = None,
-    anchor_radius: float = 12.0,
-    anchor_min: float = 0.3,
+    **fit: Any,
 ) -> FittedLayout:
     """Fit the head's likeliest room types and keep the one the boundary maps support best.
 
@@ -388,13 +407,8 @@ def select_layout(
         top_k: most candidates fitted.
         min_prob: candidates below this probability are not fitted.
         sigma: widening of the candidates' lines for the IoU, pixels.
-        threshold: passed to :func:`fit_layout`.
-        corner: passed to :func:`fit_layout`.
-        floor_anchor: passed to :func:`fit_layout`.
-        ceiling_anchor: passed to :func:`fit_layout`.
-        floor_huber_low: passed to :func:`fit_layout`.
-        anchor_radius: passed to :func:`fit_layout`.
-        anchor_min: passed to :func:`fit_layout`.
+        **fit: :func:`fit_layout`'s keywords (``threshold``, ``corner``, the anchors'),
+            the same for every candidate (the corner peaks are found once).
 
     Returns:
         The chosen fitted layout; ``extra["type_scores"]`` maps each candidate to its
@@ -409,16 +423,15 @@ def select_layout(
     if top_k < 1:
         raise ValueError(f"top_k must be at least 1, got {top_k!r}")
     order = [int(t) for t in np.argsort(-p, kind="stable")[:top_k]]
-    fit = dict(threshold=threshold, corner=corner, floor_anchor=floor_anchor,
-               ceiling_anchor=ceiling_anchor, floor_huber_low=floor_huber_low,
-               anchor_radius=anchor_radius, anchor_min=anchor_min)
+    b = _check_boundary(boundary)
+    fit_type = _prepare_fit(b, **fit)
     if fit_weight == 0:
-        return fit_layout(boundary, order[0], **fit)
+        return fit_type(order[0])
     cands = [t for t in order if p[t] >= min_prob] or order[:1]
     best, best_score, scores = None, -np.inf, {}
     for t in cands:
-        lay = fit_layout(boundary, t, **fit)
-        iou = fit_score(lay, boundary, sigma)
+        lay = fit_type(t)
+        iou = fit_score(lay, b, sigma)
         logp = float(np.log(max(p[t], 1e-12)))
         scores[t] = (logp, iou)
         if logp + fit_weight * iou > best_score:
