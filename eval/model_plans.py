@@ -3,15 +3,16 @@
     python eval/model_plans.py [--roots data/generated/synth] [--splits test train]
         [--limit 8] [--bench data/generated/bench/320x240]
         [--variant default --variant "no-ceiling-rescue:ceiling_rescue=false"]
-        [--poses capture] [--out results/model_plans]
+        [--poses capture] [--depth model] [--out results/model_plans]
 
 The benchmark's 5 floors per preset are few for comparing back-end choices with a learned
-layout: a single room whose photos see almost no floor moves a preset's mean by several
-points. This pools captures the layout network never saw in training (the synthetic world's
-test split, its train split, which trains depth and doors but not layout, and optionally the
-benchmark floors that ``eval/tables.py`` cached) and runs the pipeline in-process on each,
-``layout="model"`` with the capture's own depth and no doors (doors do not move rooms), once
-per variant. A variant is ``NAME`` or ``NAME:KEY=VALUE,KEY=VALUE`` with
+layout: a single room whose photos see almost no floor moves a preset's mean by several points.
+This pools captures the layout network never saw in training (the synthetic world's test split,
+its train split, which trains depth and doors but not layout, and optionally the benchmark
+floors that ``eval/tables.py`` cached) and runs the pipeline in-process on each,
+``layout="model"`` with the depth network's depth where the back end reads depth
+(``ceiling_depth_check``; ``--depth oracle``: the capture's depth files) and no doors (doors do
+not move rooms), once per variant. A variant is ``NAME`` or ``NAME:KEY=VALUE,KEY=VALUE`` with
 :class:`griha.pipeline.PlanOptions` fields (values parsed as Python literals, ``true`` /
 ``false`` / ``none`` accepted). ``--poses true`` replaces every photo's pose by the true pose
 that the capture's ``synth.json`` records: the error left is what the layout network alone
@@ -111,6 +112,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--variant", action="append", default=None)
     ap.add_argument("--layout-weights", type=Path, default=None,
                     help="layout weights file (default: the bundled data/weights/layout.pt)")
+    ap.add_argument("--depth", choices=["oracle", "model"], default="model",
+                    help="depth where the back end reads it (ceiling_depth_check, on by "
+                         "default for learned layouts): the bundled depth network or the "
+                         "capture's depth files")
     ap.add_argument("--poses", choices=["capture", "true"], default="capture",
                     help="the capture's (drifting) poses, or the true ones from synth.json")
     ap.add_argument("--out", type=Path, default=Path("results/model_plans"))
@@ -141,8 +146,8 @@ def main(argv: list[str] | None = None) -> int:
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
                     options = PlanOptions(**opts)
-                    key = stage1_key("floorplane", "oracle", "model", "none", options, weights)
-                    res = make_plan(capture, layout="model", depth="oracle", doors="none",
+                    key = stage1_key("floorplane", args.depth, "model", "none", options, weights)
+                    res = make_plan(capture, layout="model", depth=args.depth, doors="none",
                                     options=options, weights=weights, inputs=done.get(key))
                     done[key] = res.inputs
                 s = score_plan(res.plan, capture.ground_truth)
@@ -168,7 +173,7 @@ def main(argv: list[str] | None = None) -> int:
         f"Command: `python eval/model_plans.py {' '.join(sys.argv[1:] if argv is None else argv)}`"
         "  ",
         f"Commit: `{git_commit()}`; {time.time() - t0:.0f} s. Per capture: `make_plan(layout="
-        "'model', depth='oracle', doors='none')` (layout weights "
+        f"'model', depth='{args.depth}', doors='none')` (layout weights "
         f"`{args.layout_weights or 'data/weights/layout.pt'}`), "
         + ("**true poses** (from `synth.json`), " if args.poses == "true" else "")
         + "area and aspect MAPE by the contract's metric (`griha score`). Captures: splits "

@@ -40,6 +40,7 @@ from griha.geometry.boundary import (
 from griha.geometry.camera import world_to_plan
 from griha.geometry.ceiling import (
     ceiling_lower_boundary,
+    feet_seen_in_depth,
     fill_from_ceiling,
     intersect_unit_ceiling,
     pair_by_azimuth,
@@ -419,6 +420,27 @@ class PlanOptions:
             4.03 / 5.66 % with 0.1 (classrooms / offices / labs; 0.05: 5.32 / 4.03 / 5.72),
             although the rooms' measured heights got closer to the truth (labs train, 10
             captures: mean absolute error 0.100 -> 0.068 m, a one-off): mixed, so off.
+        ceiling_depth_check: floor-plane, where the room's ceiling height is measured: a
+            floor/ceiling pair whose foot the photo's depth map shows on furniture (the
+            pixels just above the wall-floor boundary more than ``ceiling_depth_tolerance``
+            nearer than those just below the wall-ceiling boundary of the same column,
+            :func:`~griha.geometry.ceiling.feet_seen_in_depth`) measures neither the room's
+            ceiling height nor the photo's (``ceiling_level``); the rescue still moves it.
+            Reads depth: the capture's depth files with ``depth="oracle"`` (frames without
+            one are not checked), the depth network with ``"model"`` (only the ratio of two
+            depths of one photo enters, so the network's scale error does not). Without a
+            depth model the check is skipped with a warning. None (default): on for model
+            layouts, off for true ones. The pairs' mode measures the ceiling too low where
+            furniture hides most of a room's wall feet, and walls taken from the ceiling then
+            come out too close; on the selection set (``python eval/model_plans.py --splits
+            train val --limit 30 --depth model``, 35 captures per preset, tolerances 0.03 /
+            0.05 / 0.07 / 0.1 tried, ``results/model_plans_depth_check_*.md``) area MAPE 4.25
+            / 3.77 / 5.17 -> 4.11 / 3.81 / 4.59 % at 0.07 (classrooms / offices / labs; 0.1:
+            4.01 / 3.80 / 5.02 %), aspect 2.12 / 1.58 / 1.55 -> 1.94 / 1.56 / 1.51 %.
+            Checking the room's height but not the photos' (``ceiling_level``) gained less
+            (4.39 / 3.74 / 5.08 % at 0.07); a test of the foot's distance against the wall's
+            depth scaled by the floor's was worse (4.46 / 3.88 / 5.33 % at 0.1).
+        ceiling_depth_tolerance: ``ceiling_depth_check``: relative distance, see there.
         ceiling_quantile: floor-plane, where the room's ceiling height is measured: that
             quantile of the room's floor/ceiling pairs, or ``"mode"``, their mode
             (:func:`~griha.geometry.ceiling.room_ceiling_height`). A learned wall-floor
@@ -497,6 +519,8 @@ class PlanOptions:
     ceiling_refine_guard: float | None = 0.1
     ceiling_level: bool = True
     ceiling_storey: float | None = None
+    ceiling_depth_check: bool | None = None
+    ceiling_depth_tolerance: float = 0.07
     ceiling_quantile: float | Literal["mode"] = "mode"
     ceiling_sigma: float = 0.015
     ceiling_tilt: float = 0.005
@@ -528,6 +552,10 @@ class PlanOptions:
             if v is not None and not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
                 raise ValueError(f"PlanOptions.{name}: expected a number >= 0 or None, "
                                  f"got {v!r}")
+        v = self.ceiling_depth_tolerance
+        if not (isinstance(v, (int, float)) and 0 < v < 1):
+            raise ValueError("PlanOptions.ceiling_depth_tolerance: expected a number in (0, 1), "
+                             f"got {v!r}")
         return replace(
             self,
             resplit_walls=(layout == "model") if self.resplit_walls is None
@@ -543,6 +571,8 @@ class PlanOptions:
             else self.ceiling_rescue,
             ceiling_refine=(layout == "model") if self.ceiling_refine is None
             else self.ceiling_refine,
+            ceiling_depth_check=(layout == "model") if self.ceiling_depth_check is None
+            else self.ceiling_depth_check,
             ceiling_fill=("columns" if layout == "model" else "photos")
             if self.ceiling_fill is None else self.ceiling_fill,
             ceiling_photo_sigma=(0.1 if layout == "model" else 0.0)
@@ -622,7 +652,8 @@ def stage1_key(method: str, depth: str, layout: str, doors: str, opts: PlanOptio
     (``opts`` as given or resolved: none of the fields read has a per-method default).
     """
     return (method, depth, layout, doors, opts.upright, opts.use_door_photos,
-            opts.floor == "depth", opts.door_score, opts.door_photo_score,
+            opts.floor == "depth", _checks_depth(method, opts), opts.door_score,
+            opts.door_photo_score,
             tuple(getattr(opts, name) for name in _LAYOUT_POST),
             tuple(sorted((k, str(v)) for k, v in (weights or {}).items())))
 
@@ -775,12 +806,24 @@ class PlanResult:
 
 
 def needs_depth(method: str, floor_y: float | None, floor: str = "capture") -> bool:
-    """Whether a method needs depth.
+    """Whether a method needs depth for its geometry.
 
     The paper's always; ours only without a known floor, or when asked to re-estimate the
-    floor per room from depth (``floor="depth"``).
+    floor per room from depth (``floor="depth"``). Ours also reads depth, where it is to be
+    had, to check the feet of its floor/ceiling pairs (:func:`_checks_depth`).
     """
     return method == "paper" or floor_y is None or floor == "depth"
+
+
+def _checks_depth(method: str, opts: PlanOptions) -> bool:
+    """Whether stage 1 reads depth for :attr:`PlanOptions.ceiling_depth_check`.
+
+    The check serves the floor-plane method's ceiling height, measured only with
+    ``ceiling_rescue`` (or a ceiling fill) or ``ceiling_level`` with the floor calibration.
+    """
+    return bool(method == "floorplane" and opts.ceiling_depth_check
+                and (opts.ceiling_rescue or opts.ceiling_fill not in (None, "off")
+                     or (opts.ceiling_level and opts.floor == "calibrate")))
 
 
 def _predictor(kind: str, path: str | Path | None = None):
@@ -929,23 +972,32 @@ def load_inputs(
     room_floor: dict[str, float] = {}
     depths: dict[str, NDArray[np.float32]] = {}
     t0 = time.perf_counter()
-    if needs_depth(method, capture.floor_y, opts.floor):
+    for_floor = needs_depth(method, capture.floor_y, opts.floor)
+    if for_floor or _checks_depth(method, opts):
         depth_frames = [f for f in frames if f.id in layouts]
         if depth == "oracle":
-            if method == "floorplane" and any(f.depth is not None for f in depth_frames):
-                # depth only measures the floor here: frames without a depth file (optional
-                # per frame) are left out; the paper's back-projection needs every one
+            if method == "floorplane" and (not for_floor or
+                                           any(f.depth is not None for f in depth_frames)):
+                # depth only measures the floor (or checks feet) here: frames without a depth
+                # file (optional per frame) are left out; the paper's back-projection needs
+                # every one
                 depth_frames = [f for f in depth_frames if f.depth is not None]
             depths = {f.id: capture.load_depth(f) for f in depth_frames}
         else:
-            predictor = _predictor("depth", weights.get("depth"))
-            preds = predictor.predict(image_batch(depth_frames), focal=[
-                f.intrinsics.fx / f.intrinsics.width for f in depth_frames])
-            depths = {f.id: np.asarray(p, dtype=np.float32) for f, p in zip(depth_frames, preds,
-                                                                               strict=True)}
-        heights = _camera_heights(capture, layouts, depths)
+            try:
+                predictor = _predictor("depth", weights.get("depth"))
+            except PipelineError as exc:
+                if for_floor:
+                    raise
+                predictor = None
+                notes.append(f"ceiling depth check skipped: {exc}")
+            if predictor is not None:
+                preds = predictor.predict(image_batch(depth_frames), focal=[
+                    f.intrinsics.fx / f.intrinsics.width for f in depth_frames])
+                depths = {f.id: np.asarray(p, dtype=np.float32)
+                          for f, p in zip(depth_frames, preds, strict=True)}
         if floor_y is None or (method == "floorplane" and opts.floor == "depth"):
-            room_floor = _room_floors(capture, heights)
+            room_floor = _room_floors(capture, _camera_heights(capture, layouts, depths))
             if floor_y is None:
                 floor_y, floor_src = float(np.median(list(room_floor.values()))), "estimated"
             else:
@@ -1123,7 +1175,7 @@ def observe_frames(
     if method == "floorplane" and options.ceiling_level and options.floor == "calibrate":
         own_pairs = _room_ceilings(obs, inputs, {fid: o.points for fid, o in obs.items()},
                                    options)
-        for fid, u in own_pairs[1].items():
+        for fid, u in own_pairs[3].items():
             o = obs[fid]
             t = o.frame.pose.t
             o.ceiling_measured = photo_ceiling_height((t[0], -t[2]), o.points, u, o.height)
@@ -1184,25 +1236,29 @@ def _point_sigma(xy: NDArray[np.float64], cam: NDArray[np.float64]) -> NDArray[n
 def _room_ceilings(
     obs: dict[str, FrameObservation], inputs: Inputs, floor_points: dict[str, NDArray],
     options: PlanOptions,
-) -> tuple[dict[str, tuple[NDArray, NDArray]], dict[str, NDArray], dict[str, float | None]]:
+) -> tuple[dict[str, tuple[NDArray, NDArray]], dict[str, NDArray], dict[str, float | None],
+           dict[str, NDArray]]:
     """Each photo's wall-ceiling boundary and each room's ceiling height from the pairs.
 
     Args:
         obs: stage 2's floor-plane observations (photos without ``height`` are left out).
-        inputs: the layouts.
+        inputs: the layouts (and the depth maps, for ``ceiling_depth_check``).
         floor_points: frame id -> (N, 2) the photo's floor boundary in the plan, metres.
         options: how a room's height is taken from its pairs (``ceiling_quantile``,
-            ``ceiling_storey``).
+            ``ceiling_storey``, ``ceiling_depth_check``).
 
     Returns:
-        ``(ceiling, unit, heights)``: frame id -> ``(uv, xy)`` of its wall-ceiling boundary
-        pixels and their plan points on the plane 1 m above the camera; frame id -> (N,) the
-        unit-ceiling distance paired with each floor point (NaN: unpaired; photos with floor
-        points only); room -> its ceiling height above the floor (metres; None when too few
-        pairs), see :mod:`griha.geometry.ceiling`.
+        ``(ceiling, unit, heights, measuring)``: frame id -> ``(uv, xy)`` of its wall-ceiling
+        boundary pixels and their plan points on the plane 1 m above the camera; frame id ->
+        (N,) the unit-ceiling distance paired with each floor point (NaN: unpaired; photos
+        with floor points only); room -> its ceiling height above the floor (metres; None
+        when too few pairs), see :mod:`griha.geometry.ceiling`; frame id -> (N,) the same
+        distances where the pair measures the height (NaN also where the depth map shows
+        the foot hidden, ``ceiling_depth_check``).
     """
     ceiling: dict[str, tuple[NDArray, NDArray]] = {}
     unit: dict[str, NDArray] = {}
+    measuring: dict[str, NDArray] = {}
     per_room: dict[str, list[NDArray[np.float64]]] = {}
     for fid, o in obs.items():
         f = o.frame
@@ -1218,13 +1274,23 @@ def _room_ceilings(
         cam = np.array([f.pose.t[0], -f.pose.t[2]])
         with np.errstate(invalid="ignore", divide="ignore"):
             unit[fid] = pair_by_azimuth(cam, xy, cxy[ok])
-            per_room[f.room].append(o.height + np.linalg.norm(xy - cam, axis=1) / unit[fid])
+        measuring[fid] = unit[fid]
+        depth = inputs.depths.get(fid)
+        if options.ceiling_depth_check and depth is not None:
+            seen = feet_seen_in_depth(
+                xy, float(f.pose.t[1]) - o.height, uv[ok], depth, f.intrinsics.K, f.pose.t,
+                f.pose.q, (f.intrinsics.width, f.intrinsics.height),
+                tolerance=options.ceiling_depth_tolerance)
+            measuring[fid] = np.where(seen, unit[fid], np.nan)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            per_room[f.room].append(o.height + np.linalg.norm(xy - cam, axis=1)
+                                    / measuring[fid])
     q = None if options.ceiling_quantile == "mode" else float(options.ceiling_quantile)
     heights = {room: room_ceiling_height(np.concatenate(v), quantile=q) if v else None
                for room, v in per_room.items()}
     if options.ceiling_storey is not None:
         heights = storey_ceiling_heights(heights, options.ceiling_storey)
-    return ceiling, unit, heights
+    return ceiling, unit, heights, measuring
 
 
 def _walls_from_ceiling_only(o: FrameObservation) -> None:
@@ -1249,8 +1315,8 @@ def _rescue_hidden_floor(
     height above its floor (metres; None when too few pairs), see
     :mod:`griha.geometry.ceiling`.
     """
-    ceiling, unit, heights = _room_ceilings(obs, inputs, {fid: p[0] for fid, p in polys.items()},
-                                            options)
+    ceiling, unit, heights, _ = _room_ceilings(
+        obs, inputs, {fid: p[0] for fid, p in polys.items()}, options)
     fill, pull_in = options.ceiling_fill, options.ceiling_pull_in
     for fid, (_, cxy) in ceiling.items():
         o = obs[fid]
@@ -1289,7 +1355,7 @@ def _fill_labels_from_ceiling(
     if options.ceiling_fill == "photos" and all(o.segments for o in obs.values()
                                                 if o.height is not None):
         return  # nothing to fill: skip the ceiling boundaries of every photo
-    ceiling, _, heights = pairs or _room_ceilings(obs, inputs,
+    ceiling, _, heights, _ = pairs or _room_ceilings(obs, inputs,
                                                   {fid: o.points for fid, o in obs.items()},
                                                   options)
     for fid, (uv, cxy) in ceiling.items():

@@ -343,6 +343,67 @@ def test_ceiling_rescues_a_wall_floor_boundary_hidden_by_furniture(tmp_path):
     assert "ceiling_height" not in runs[False].rooms[0].to_dict()
 
 
+def test_depth_keeps_feet_hidden_by_furniture_out_of_the_ceiling_height(tmp_path):
+    """A bench hides the wall's foot in most columns of every corner photo, so most
+    floor/ceiling pairs measure the ceiling too low and their mode follows them; the depth
+    files show the bench's front nearer than the wall above it, and with
+    ``ceiling_depth_check`` only the seen feet measure the height."""
+    from griha.geometry.runs import floor_upper_boundary
+    from griha.io import read_depth_png, read_layout_png, write_depth_png, write_layout_png
+
+    wide = {"width": 160, "height": 120, "focal": 80.0}  # level photos see floor and ceiling
+    root = write_fixture_capture(tmp_path / "cap", square_room(), **wide, pitch=0.0)
+    for f in read_capture(root).frames:
+        if f.kind == "corner":
+            lab = read_layout_png(root / f.layout)
+            depth = read_depth_png(root / f.depth)
+            for u, v in floor_upper_boundary(lab, border=0).astype(int):
+                if u > 0.3 * lab.shape[1]:
+                    lab[v + 1: v + 9, u] = lab[v, u]
+                    depth[v - 8: v + 9, u] = 0.75 * depth[v - 9, u]  # the bench's front
+            write_layout_png(root / f.layout, lab)
+            write_depth_png(root / f.depth, depth)
+    capture = read_capture(root)
+    base = {"resplit_walls": True, "ceiling_rescue": True, "wall_support": "consensus"}
+    runs = {on: make_plan(capture, options=PlanOptions(**base, ceiling_depth_check=on))
+            for on in (False, True)}
+    assert runs[False].inputs.sources["depth"] == "unused"
+    assert runs[True].inputs.sources["depth"] == "oracle"
+    low = runs[False].rooms[0].ceiling_height
+    checked = runs[True].rooms[0].ceiling_height
+    assert low < 2.7  # measured: 2.60 m; the true ceiling is 2.8 m above the floor
+    assert checked == pytest.approx(2.8, abs=0.02)
+    assert _score(runs[False], root).area_mape > 20.0  # measured: 34.4 %
+    assert _score(runs[True], root).area_mape < 1.0  # measured: 0.05 %
+    # on by default for learned layouts only
+    assert PlanOptions().resolved("floorplane", "model").ceiling_depth_check is True
+    assert PlanOptions().resolved("floorplane", "oracle").ceiling_depth_check is False
+    for bad in (0.0, 1.0, "0.1", -0.2):
+        with pytest.raises(ValueError, match="PlanOptions.ceiling_depth_tolerance"):
+            PlanOptions(ceiling_depth_tolerance=bad).resolved("floorplane", "model")
+
+
+def test_depth_check_without_a_depth_model_is_skipped_with_a_warning(square, monkeypatch):
+    """Learned layouts with the depth network missing: the plan is made, the check skipped."""
+    import griha.pipeline as pipeline
+
+    real = pipeline._predictor
+
+    def no_depth(kind, path=None):
+        if kind == "depth":
+            raise PipelineError("no depth model available (test)")
+        return real(kind, path)
+
+    monkeypatch.setattr(pipeline, "_predictor", no_depth)
+    capture = read_capture(square)
+    res = make_plan(capture, layout="oracle", depth="model", doors="none",
+                    options=PlanOptions(ceiling_depth_check=True, ceiling_rescue=True,
+                                        resplit_walls=True))
+    assert res.inputs.sources["depth"] == "unused"
+    assert any("ceiling depth check skipped" in w for w in res.warnings)
+    assert len(res.plan.rooms) == 1
+
+
 def test_ceiling_out_of_view_is_a_warning_not_a_correction(square):
     """The fixture's photos look down: no wall-ceiling boundary, so nothing is moved."""
     res = make_plan(read_capture(square), options=PlanOptions(resplit_walls=True,

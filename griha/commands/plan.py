@@ -71,6 +71,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
                    help="floorplane with --ceiling-rescue: after the floor calibration, take "
                         "every wall the wall-ceiling boundary shows from it and calibrate again "
                         "(default: on for model layouts)")
+    g.add_argument("--ceiling-depth-check", action=argparse.BooleanOptionalAction, default=None,
+                   help="floorplane: floor/ceiling pairs whose wall foot the depth map shows "
+                        "on furniture do not measure the ceiling height (reads --depth; "
+                        "default: on for model layouts)")
     g.add_argument("--layout-post", action=argparse.BooleanOptionalAction, default=True,
                    help="with --layout model: the template the boundary maps support and the "
                         "lines through the corner maps' peaks (LayoutPredictor's defaults); "
@@ -300,7 +304,7 @@ def _options(args: argparse.Namespace):
                        shared_walls=args.shared_walls, floor=args.floor,
                        manhattan=args.manhattan, wall_support=args.wall_support,
                        ceiling_rescue=args.ceiling_rescue, ceiling_refine=args.ceiling_refine,
-                       upright=args.upright,
+                       ceiling_depth_check=args.ceiling_depth_check, upright=args.upright,
                        **({} if args.layout_post else {"layout_type_fit": 0.0,
                                                        "layout_floor_anchor": 0.0,
                                                        "layout_ceiling_anchor": 0.0}))

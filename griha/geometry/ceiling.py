@@ -39,7 +39,13 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from griha.geometry.boundary import CEILING, check_layout
-from griha.geometry.camera import pixel_rays_world, world_to_plan
+from griha.geometry.camera import (
+    pixel_rays_world,
+    pixel_to_world,
+    plan_to_world,
+    world_to_pixel,
+    world_to_plan,
+)
 from griha.geometry.projection import MIN_RAY_DOWN
 from griha.geometry.runs import region_top_edge
 
@@ -51,6 +57,7 @@ __all__ = [
     "storey_ceiling_heights",
     "photo_ceiling_height",
     "rescue_hidden_floor",
+    "feet_seen_in_depth",
     "fill_from_ceiling",
 ]
 
@@ -224,6 +231,102 @@ def storey_ceiling_heights(
     median = float(np.median(measured))
     return {room: (median if h is not None and median - h > drop else h)
             for room, h in heights.items()}
+
+
+def _band_range(
+    depth: NDArray[np.floating], u: NDArray[np.float64], v0: NDArray[np.float64], sign: int,
+    band: tuple[int, int], K: ArrayLike, translation: ArrayLike, rotation: ArrayLike,
+    image_size: tuple[int, int],
+) -> NDArray[np.float64]:
+    """Median plan distance from the camera of the depth pixels in a short band of a column.
+
+    The band runs from ``v0 + sign * band[0]`` to ``v0 + sign * band[1]`` image rows (an image
+    of ``image_size = (width, height)``; the depth map may be smaller, its pixels are mapped
+    by the ratio of sizes). NaN where the band leaves the image or has no depth.
+    """
+    H, W = depth.shape
+    sx, sy = W / image_size[0], H / image_size[1]
+    offs = np.arange(band[0], band[1] + 1, dtype=np.float64) * sign
+    vv = v0[:, None] + offs[None, :]                       # (N, B) image rows
+    uu = np.broadcast_to(u[:, None], vv.shape)
+    inside = (vv >= 0) & (vv <= image_size[1] - 1) & (uu >= 0) & (uu <= image_size[0] - 1)
+    di = np.clip(np.floor(vv * sy).astype(np.int64), 0, H - 1)
+    dj = np.clip(np.floor(uu * sx).astype(np.int64), 0, W - 1)
+    Z = np.where(inside, depth[di, dj].astype(np.float64), np.nan)
+    Z[~(Z > 0)] = np.nan
+    world = pixel_to_world(np.stack([uu, vv], axis=-1), np.nan_to_num(Z, nan=1.0), K,
+                           translation, rotation)
+    cam = world_to_plan(np.asarray(translation, dtype=np.float64))
+    r = np.linalg.norm(world_to_plan(world) - cam, axis=-1)
+    r[~np.isfinite(Z)] = np.nan
+    out = np.full(len(r), np.nan)
+    some = np.isfinite(r).any(axis=1)  # an all-NaN band stays NaN (nanmedian would warn)
+    out[some] = np.nanmedian(r[some], axis=1)
+    return out
+
+
+def feet_seen_in_depth(
+    floor_xy: ArrayLike, floor_y: float, ceiling_uv: ArrayLike, depth: NDArray[np.floating],
+    K: ArrayLike, translation: ArrayLike, rotation: ArrayLike, image_size: tuple[int, int], *,
+    tolerance: float = 0.1, band: tuple[int, int] = (2, 6), max_gap_px: float = 2.0,
+) -> NDArray[np.bool_]:
+    """Which wall-floor boundary points the depth map shows on the wall, not on furniture.
+
+    Where furniture hides a wall's foot, a layout network puts the boundary at the
+    furniture's foot: the pixels just above that boundary show the furniture, nearer than the
+    wall, while the pixels just below the wall-ceiling boundary of the same image column show
+    the wall. An image column of an upright photo is a vertical plane, so on a bare wall both
+    bands lie at the same plan distance from the camera. A point whose band above the foot is
+    more than ``tolerance`` (relative) nearer than the band below the ceiling is hidden. Only
+    the ratio of two depths of one photo enters, so a depth map with the wrong scale (a
+    network's) serves as well as a true one.
+
+    Args:
+        floor_xy: (N, 2) plan points of the wall-floor boundary on the floor plane, metres.
+        floor_y: world Y of the floor plane they lie on, metres.
+        ceiling_uv: (M, 2) the photo's wall-ceiling boundary pixels, one per column
+            (:func:`ceiling_lower_boundary`), sorted by ``u``.
+        depth: (h, w) Z depth in metres (0 or NaN: unknown); any size, mapped to the image.
+        K: (3, 3) intrinsics of the image.
+        translation: (3,) camera centre (world, metres).
+        rotation: (4,) camera-to-world quaternion ``[qx, qy, qz, qw]``.
+        image_size: the image's ``(width, height)`` in pixels.
+        tolerance: relative range by which the foot's band must be nearer to count as hidden.
+        band: rows ``(first, last)`` from each boundary into the wall that are sampled.
+        max_gap_px: a floor point farther than this from every ceiling column is not judged.
+
+    Returns:
+        (N,) True where the foot is seen (or cannot be judged: no ceiling boundary in its
+        column, no depth), False where the depth map shows it hidden.
+
+    >>> K = np.array([[100.0, 0, 50], [0, 100, 50], [0, 0, 1]])
+    >>> depth = np.full((100, 100), 4.0); depth[60:, :50] = 3.0   # a box before the left half
+    >>> ceiling = np.stack([np.arange(100.0), np.full(100, 20.0)], -1)
+    >>> feet = [[-0.5, 4.0], [0.5, 4.0]]    # plan points 4 m ahead, left and right of centre
+    >>> feet_seen_in_depth(feet, 0.0, ceiling, depth, K, [0, 1, 0], [0, 0, 0, 1],
+    ...                    (100, 100)).tolist()
+    [False, True]
+    """
+    fl = np.asarray(floor_xy, dtype=np.float64).reshape(-1, 2)
+    cu = np.asarray(ceiling_uv, dtype=np.float64).reshape(-1, 2)
+    seen = np.ones(len(fl), dtype=bool)
+    if len(fl) == 0 or len(cu) < 2:
+        return seen
+    uv, Z = world_to_pixel(plan_to_world(fl, floor_y), K, translation, rotation)
+    u = uv[:, 0]
+    j = np.clip(np.searchsorted(cu[:, 0], u), 1, len(cu) - 1)
+    near = np.minimum(np.abs(cu[j, 0] - u), np.abs(cu[j - 1, 0] - u)) <= max_gap_px
+    ok = (Z > 0) & near & (u >= cu[0, 0]) & (u <= cu[-1, 0])
+    if not ok.any():
+        return seen
+    vc = np.interp(u[ok], cu[:, 0], cu[:, 1])
+    r_foot = _band_range(depth, u[ok], uv[ok, 1], -1, band, K, translation, rotation,
+                         image_size)
+    r_top = _band_range(depth, u[ok], vc, +1, band, K, translation, rotation, image_size)
+    with np.errstate(invalid="ignore"):
+        hidden = r_foot < (1.0 - tolerance) * r_top
+    seen[np.flatnonzero(ok)[hidden]] = False
+    return seen
 
 
 def rescue_hidden_floor(

@@ -7,6 +7,7 @@ from griha.geometry.boundary import FLOOR
 from griha.geometry.camera import quat_from_yaw_pitch_roll
 from griha.geometry.ceiling import (
     ceiling_lower_boundary,
+    feet_seen_in_depth,
     fill_from_ceiling,
     intersect_unit_ceiling,
     pair_by_azimuth,
@@ -177,3 +178,58 @@ def test_a_floor_point_beyond_the_ceilings_wall_is_pulled_in_when_asked():
     out, moved = rescue_hidden_floor([0, 0], xy, [2.5, 2.5, 2.5], 1.5, 3.1, pull_in=0.1)
     assert np.round(out, 9).tolist() == [[0.0, 4.0], [0.0, 4.2], [0.0, 4.0]]
     assert moved.tolist() == [True, False, True]
+
+
+def _bench_photo(bench_rows: int = 12, bench_factor: float = 0.8):
+    """Labels and depth of ``_photo``'s view with a bench hiding the right-hand wall's foot.
+
+    In the columns right of u = 200 the floor boundary is seen ``bench_rows`` lower (the
+    bench's foot), and the rows just above that boundary (the bench's front, where the empty
+    room shows floor) are ``bench_factor`` times as far as the wall above them.
+    """
+    lab, q = _photo()
+    depth = render_room(ROOM, K, 320, 240, T_WORLD, q, 0.0, 2.9)[1].copy()
+    for u, v in floor_upper_boundary(lab, border=0).astype(int):
+        if u > 200:
+            wall = lab[v - 1, u]
+            lab[v: v + bench_rows, u] = wall
+            depth[v: v + bench_rows, u] = bench_factor * depth[v - 1, u]
+    return lab, q, depth
+
+
+def test_depth_shows_which_feet_furniture_hides():
+    lab, q, depth = _bench_photo()
+    uv = floor_upper_boundary(lab)
+    xy, ok = intersect_floor(uv, K, T_WORLD, q, 0.0)
+    xy, uv = xy[ok], uv[ok]
+    ceiling = ceiling_lower_boundary(lab)
+    seen = feet_seen_in_depth(xy, 0.0, ceiling, depth, K, T_WORLD, q, (320, 240))
+    right = uv[:, 0] > 203  # the band of 2-6 rows above the bench's foot lies on the bench
+    left = uv[:, 0] < 198
+    assert not seen[right].any()
+    assert seen[left].all()
+    # only the ratio of two depths counts: a map at twice the scale, or a quarter of the
+    # resolution, judges alike
+    assert (feet_seen_in_depth(xy, 0.0, ceiling, 2.0 * depth, K, T_WORLD, q, (320, 240))
+            == seen).all()
+    small = depth[::4, ::4]
+    seen4 = feet_seen_in_depth(xy, 0.0, ceiling, small, K, T_WORLD, q, (320, 240))
+    assert not seen4[right].any() and seen4[left].all()
+    # a nearer bench front than the tolerance allows is not enough: 0.95 of the wall's range
+    _, _, shallow = _bench_photo(bench_factor=0.95)
+    assert feet_seen_in_depth(xy, 0.0, ceiling, shallow, K, T_WORLD, q, (320, 240)).all()
+
+
+def test_feet_without_depth_or_ceiling_are_not_judged():
+    lab, q, depth = _bench_photo()
+    xy, ok = intersect_floor(floor_upper_boundary(lab), K, T_WORLD, q, 0.0)
+    xy = xy[ok]
+    ceiling = ceiling_lower_boundary(lab)
+    assert feet_seen_in_depth(xy, 0.0, ceiling, np.zeros_like(depth), K, T_WORLD, q,
+                              (320, 240)).all()
+    assert feet_seen_in_depth(xy, 0.0, ceiling[:1], depth, K, T_WORLD, q, (320, 240)).all()
+    left_only = ceiling[ceiling[:, 0] < 100]
+    seen = feet_seen_in_depth(xy, 0.0, left_only, depth, K, T_WORLD, q, (320, 240))
+    assert seen.all()  # the bench's columns have no ceiling boundary to compare with
+    assert feet_seen_in_depth(np.zeros((0, 2)), 0.0, ceiling, depth, K, T_WORLD, q,
+                              (320, 240)).shape == (0,)
