@@ -649,8 +649,10 @@ def stage1_key(method: str, depth: str, layout: str, doors: str, opts: PlanOptio
     """What stage 1 (:func:`load_inputs`, the upright turns) reads: sources, weights, options.
 
     Calls of :func:`make_plan` on one capture whose keys agree may share stage 1's ``inputs``
-    (``opts`` as given or resolved: none of the fields read has a per-method default).
+    (``opts`` as given or resolved: they are resolved here, since whether depth is read
+    depends on per-layout defaults).
     """
+    opts = opts.resolved(method, layout)
     return (method, depth, layout, doors, opts.upright, opts.use_door_photos,
             opts.floor == "depth", _checks_depth(method, opts), opts.door_score,
             opts.door_photo_score,
