@@ -235,24 +235,29 @@ def storey_ceiling_heights(
 
 
 def _band_range(
-    depth: NDArray[np.floating], u: NDArray[np.float64], v0: NDArray[np.float64], sign: int,
+    depth: NDArray[np.floating], u: NDArray[np.float64], edge: NDArray[np.float64], sign: int,
     band: tuple[int, int], K: ArrayLike, translation: ArrayLike, rotation: ArrayLike,
     image_size: tuple[int, int],
 ) -> NDArray[np.float64]:
     """Median plan distance from the camera of the depth pixels in a short band of a column.
 
-    The band runs from ``v0 + sign * band[0]`` to ``v0 + sign * band[1]`` image rows (an image
-    of ``image_size = (width, height)``; the depth map may be smaller, its pixels are mapped
-    by the ratio of sizes). NaN where the band leaves the image or has no depth.
+    ``edge`` is a row position between pixel rows (a region boundary, ``v +- 0.5``); the band
+    is the pixel rows ``band[0]`` to ``band[1]`` beyond the first pixel above it (``sign``
+    -1) or below it (+1), in the image column nearest ``u``. Pixels are taken by their
+    centres, so a position that is an edge or a column up to rounding error always gives the
+    same pixels. An image of ``image_size = (width, height)``; the depth map may be smaller,
+    its pixels are mapped by the ratio of sizes. NaN where the band leaves the image or has
+    no depth.
     """
     H, W = depth.shape
     sx, sy = W / image_size[0], H / image_size[1]
+    first = np.rint(edge + 0.5 * sign)                     # the first pixel row beyond the edge
     offs = np.arange(band[0], band[1] + 1, dtype=np.float64) * sign
-    vv = v0[:, None] + offs[None, :]                       # (N, B) image rows
-    uu = np.broadcast_to(u[:, None], vv.shape)
+    vv = first[:, None] + offs[None, :]                    # (N, B) image rows (pixel centres)
+    uu = np.broadcast_to(np.rint(u)[:, None], vv.shape)
     inside = (vv >= 0) & (vv <= image_size[1] - 1) & (uu >= 0) & (uu <= image_size[0] - 1)
-    di = np.clip(np.floor(vv * sy).astype(np.int64), 0, H - 1)
-    dj = np.clip(np.floor(uu * sx).astype(np.int64), 0, W - 1)
+    di = np.clip(np.floor((vv + 0.5) * sy).astype(np.int64), 0, H - 1)
+    dj = np.clip(np.floor((uu + 0.5) * sx).astype(np.int64), 0, W - 1)
     Z = np.where(inside, depth[di, dj].astype(np.float64), np.nan)
     Z[~(Z > 0)] = np.nan
     world = pixel_to_world(np.stack([uu, vv], axis=-1), np.nan_to_num(Z, nan=1.0), K,
@@ -306,7 +311,7 @@ def foot_depth_ratio(
     u = uv[:, 0]
     j = np.clip(np.searchsorted(ref[:, 0], u), 1, len(ref) - 1)
     near = np.minimum(np.abs(ref[j, 0] - u), np.abs(ref[j - 1, 0] - u)) <= max_gap_px
-    ok = (Z > 0) & near & (u >= ref[0, 0]) & (u <= ref[-1, 0])
+    ok = (Z > 0) & near & (u >= ref[0, 0] - 0.5) & (u <= ref[-1, 0] + 0.5)
     if not ok.any():
         return ratio
     v_ref = np.interp(u[ok], ref[:, 0], ref[:, 1])

@@ -208,6 +208,10 @@ def test_depth_shows_which_feet_furniture_hides():
     left = uv[:, 0] < 198
     assert not seen[right].any()
     assert seen[left].all()
+    # a point that is a pixel edge up to rounding error reads the same pixels either side
+    for eps in (1e-9, -1e-9):
+        assert (feet_seen_in_depth(xy + eps, 0.0, ceiling + eps, depth, K, T_WORLD, q,
+                                   (320, 240)) == seen).all()
     # only the ratio of two depths counts: a map at twice the scale, or a quarter of the
     # resolution, judges alike
     assert (feet_seen_in_depth(xy, 0.0, ceiling, 2.0 * depth, K, T_WORLD, q, (320, 240))
