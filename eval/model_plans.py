@@ -113,9 +113,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--layout-weights", type=Path, default=None,
                     help="layout weights file (default: the bundled data/weights/layout.pt)")
     ap.add_argument("--depth", choices=["oracle", "model"], default="model",
-                    help="depth where the back end reads it (ceiling_depth_check, on by "
-                         "default for learned layouts): the bundled depth network or the "
-                         "capture's depth files")
+                    help="depth where the back end reads it (ceiling_depth_check): the "
+                         "bundled depth network or the capture's depth files")
     ap.add_argument("--poses", choices=["capture", "true"], default="capture",
                     help="the capture's (drifting) poses, or the true ones from synth.json")
     ap.add_argument("--out", type=Path, default=Path("results/model_plans"))

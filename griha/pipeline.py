@@ -429,17 +429,32 @@ class PlanOptions:
             Reads depth: the capture's depth files with ``depth="oracle"`` (frames without
             one are not checked), the depth network with ``"model"`` (only the ratio of two
             depths of one photo enters, so the network's scale error does not). Without a
-            depth model the check is skipped with a warning. None (default): on for model
-            layouts, off for true ones. The pairs' mode measures the ceiling too low where
-            furniture hides most of a room's wall feet, and walls taken from the ceiling then
-            come out too close; on the selection set (``python eval/model_plans.py --splits
-            train val --limit 30 --depth model``, 35 captures per preset, tolerances 0.03 /
-            0.05 / 0.07 / 0.1 tried, ``results/model_plans_depth_check_*.md``) area MAPE 4.25
-            / 3.77 / 5.17 -> 4.11 / 3.81 / 4.59 % at 0.07 (classrooms / offices / labs; 0.1:
-            4.01 / 3.80 / 5.02 %), aspect 2.12 / 1.58 / 1.55 -> 1.94 / 1.56 / 1.51 %.
-            Checking the room's height but not the photos' (``ceiling_level``) gained less
-            (4.39 / 3.74 / 5.08 % at 0.07); a test of the foot's distance against the wall's
-            depth scaled by the floor's was worse (4.46 / 3.88 / 5.33 % at 0.1).
+            depth model the check is skipped with a warning. The pairs' mode measures the
+            ceiling too low where furniture hides most of a room's wall feet, and walls taken
+            from the ceiling then come out too close (a hand-made bench hiding 70 % of a
+            room's wall feet: 34.4 -> 0.05 % area with the check). Default off: with the
+            layout network the plans do not gain on balance. Measured with ``--variant
+            check:ceiling_depth_check=true`` (tolerance 0.07; 0.05 and 0.1 tried) against the
+            default: the selection set (``python eval/model_plans.py --splits train val
+            --limit 30``, 35 captures per preset, ``results/model_plans_depth_check_{co,
+            labs}.md``) area MAPE 4.25 / 3.77 / 5.17 -> 4.28 / 3.81 / 4.61 % (classrooms /
+            offices / labs; 0.1: 3.97 / 3.80 / 4.99 %; 0.05: 4.58 / 3.84 / 4.87 %); 10
+            held-out benchmark-like floors per preset (seeds 900100-900109, rendered by
+            ``python eval/tables.py -m dataset=classrooms,offices,labs method=floorplane
+            inputs=model floors=10 seed=900100 cache_dir=data/generated/heldout
+            results_dir=outputs/heldout update_readme=false``, then ``--splits none --bench
+            data/generated/heldout/320x240``, ``results/model_plans_depth_check_heldout_*.md``)
+            4.13 / 5.16 / 9.09 -> 4.71 / 5.04 / 8.10 %; the benchmark floors of Table 3 (15
+            per preset, ``python eval/tables.py -m dataset=classrooms,offices,labs
+            method=floorplane inputs=model floors=15 +options.ceiling_depth_check=true
+            results_dir=outputs/depth_check update_readme=false``) 5.50 / 5.47 / 5.96 -> 5.73
+            / 5.46 / 6.63 %. Labs gains on the first two sets and loses on the third;
+            classrooms loses on two; per capture the changes are several points either way
+            (the photos' own ceiling heights, from fewer pairs, move the floor calibration).
+            Tried and dropped: the check on the room's height only (no gain on the selection
+            set), a test of the foot's floor distance against the wall's depth scaled by the
+            floor in front of it (worse), moving unpaired hidden feet out by the depth ratio
+            (labs 6.43 %, offices 15.31 %).
         ceiling_depth_tolerance: ``ceiling_depth_check``: relative distance, see there.
         ceiling_quantile: floor-plane, where the room's ceiling height is measured: that
             quantile of the room's floor/ceiling pairs, or ``"mode"``, their mode
@@ -519,7 +534,7 @@ class PlanOptions:
     ceiling_refine_guard: float | None = 0.1
     ceiling_level: bool = True
     ceiling_storey: float | None = None
-    ceiling_depth_check: bool | None = None
+    ceiling_depth_check: bool = False
     ceiling_depth_tolerance: float = 0.07
     ceiling_quantile: float | Literal["mode"] = "mode"
     ceiling_sigma: float = 0.015
@@ -571,8 +586,7 @@ class PlanOptions:
             else self.ceiling_rescue,
             ceiling_refine=(layout == "model") if self.ceiling_refine is None
             else self.ceiling_refine,
-            ceiling_depth_check=(layout == "model") if self.ceiling_depth_check is None
-            else self.ceiling_depth_check,
+            ceiling_depth_check=bool(self.ceiling_depth_check),
             ceiling_fill=("columns" if layout == "model" else "photos")
             if self.ceiling_fill is None else self.ceiling_fill,
             ceiling_photo_sigma=(0.1 if layout == "model" else 0.0)

@@ -375,15 +375,15 @@ def test_depth_keeps_feet_hidden_by_furniture_out_of_the_ceiling_height(tmp_path
     assert checked == pytest.approx(2.8, abs=0.02)
     assert _score(runs[False], root).area_mape > 20.0  # measured: 34.4 %
     assert _score(runs[True], root).area_mape < 1.0  # measured: 0.05 %
-    # on by default for learned layouts only; stage 1's key resolves that before comparing
-    assert PlanOptions().resolved("floorplane", "model").ceiling_depth_check is True
+    # off by default (no gain on balance with the layout network); stage 1's key resolves
+    # the options before comparing
+    assert PlanOptions().resolved("floorplane", "model").ceiling_depth_check is False
     from griha.pipeline import stage1_key
 
     for layout in ("model", "oracle"):
         assert (stage1_key("floorplane", "model", layout, "none", PlanOptions())
                 == stage1_key("floorplane", "model", layout, "none",
                               PlanOptions().resolved("floorplane", layout)))
-    assert PlanOptions().resolved("floorplane", "oracle").ceiling_depth_check is False
     for bad in (0.0, 1.0, "0.1", -0.2):
         with pytest.raises(ValueError, match="PlanOptions.ceiling_depth_tolerance"):
             PlanOptions(ceiling_depth_tolerance=bad).resolved("floorplane", "model")

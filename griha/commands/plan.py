@@ -74,7 +74,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--ceiling-depth-check", action=argparse.BooleanOptionalAction, default=None,
                    help="floorplane: floor/ceiling pairs whose wall foot the depth map shows "
                         "on furniture do not measure the ceiling height (reads --depth; "
-                        "default: on for model layouts)")
+                        "default: off)")
     g.add_argument("--layout-post", action=argparse.BooleanOptionalAction, default=True,
                    help="with --layout model: the template the boundary maps support and the "
                         "lines through the corner maps' peaks (LayoutPredictor's defaults); "
