@@ -1289,8 +1289,7 @@ def _room_ceilings(
             continue
         cam = np.array([f.pose.t[0], -f.pose.t[2]])
         with np.errstate(invalid="ignore", divide="ignore"):
-            unit[fid] = pair_by_azimuth(cam, xy, cxy[ok])
-        measuring[fid] = unit[fid]
+            measuring[fid] = unit[fid] = pair_by_azimuth(cam, xy, cxy[ok])
         depth = inputs.depths.get(fid)
         if options.ceiling_depth_check and depth is not None:
             seen = feet_seen_in_depth(

@@ -58,7 +58,6 @@ __all__ = [
     "photo_ceiling_height",
     "rescue_hidden_floor",
     "feet_seen_in_depth",
-    "foot_depth_ratio",
     "fill_from_ceiling",
 ]
 
@@ -271,58 +270,6 @@ def _band_range(
     return out
 
 
-def foot_depth_ratio(
-    floor_xy: ArrayLike, floor_y: float, reference_uv: ArrayLike, depth: NDArray[np.floating],
-    K: ArrayLike, translation: ArrayLike, rotation: ArrayLike, image_size: tuple[int, int], *,
-    band: tuple[int, int] = (2, 6), max_gap_px: float = 2.0,
-) -> NDArray[np.float64]:
-    """How far the depth map puts what stands just above each wall foot, against the wall.
-
-    Per wall-floor boundary point: the median plan distance from the camera of the depth pixels
-    ``band`` rows above the point's pixel, over that of the pixels ``band`` rows below the
-    reference edge of the same image column (the wall-ceiling boundary). An image column of an
-    upright photo is a vertical plane, so on a bare wall the ratio is 1; where furniture hides
-    the wall's foot and the boundary runs along the furniture's foot, it is the furniture's
-    distance over the wall's. Only the ratio of two depths of one photo enters: a depth map with
-    the wrong scale (a network's) gives the same ratios as a true one.
-
-    Args:
-        floor_xy: (N, 2) plan points of the wall-floor boundary on the floor plane, metres.
-        floor_y: world Y of the floor plane they lie on, metres.
-        reference_uv: (M, 2) the photo's reference edge pixels, one per column, sorted by
-            ``u``.
-        depth: (h, w) Z depth in metres (0 or NaN: unknown); any size, mapped to the image.
-        K: (3, 3) intrinsics of the image.
-        translation: (3,) camera centre (world, metres).
-        rotation: (4,) camera-to-world quaternion ``[qx, qy, qz, qw]``.
-        image_size: the image's ``(width, height)`` in pixels.
-        band: rows ``(first, last)`` from each edge into the wall that are sampled.
-        max_gap_px: a floor point farther than this from every reference column is not judged.
-
-    Returns:
-        (N,) ratios (NaN where not judged: no reference edge in its column, no depth).
-    """
-    fl = np.asarray(floor_xy, dtype=np.float64).reshape(-1, 2)
-    ref = np.asarray(reference_uv, dtype=np.float64).reshape(-1, 2)
-    ratio = np.full(len(fl), np.nan)
-    if len(fl) == 0 or len(ref) < 2:
-        return ratio
-    uv, Z = world_to_pixel(plan_to_world(fl, floor_y), K, translation, rotation)
-    u = uv[:, 0]
-    j = np.clip(np.searchsorted(ref[:, 0], u), 1, len(ref) - 1)
-    near = np.minimum(np.abs(ref[j, 0] - u), np.abs(ref[j - 1, 0] - u)) <= max_gap_px
-    ok = (Z > 0) & near & (u >= ref[0, 0] - 0.5) & (u <= ref[-1, 0] + 0.5)
-    if not ok.any():
-        return ratio
-    v_ref = np.interp(u[ok], ref[:, 0], ref[:, 1])
-    r_foot = _band_range(depth, u[ok], uv[ok, 1], -1, band, K, translation, rotation,
-                         image_size)
-    r_wall = _band_range(depth, u[ok], v_ref, +1, band, K, translation, rotation, image_size)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        ratio[ok] = r_foot / r_wall
-    return ratio
-
-
 def feet_seen_in_depth(
     floor_xy: ArrayLike, floor_y: float, ceiling_uv: ArrayLike, depth: NDArray[np.floating],
     K: ArrayLike, translation: ArrayLike, rotation: ArrayLike, image_size: tuple[int, int], *,
@@ -333,8 +280,12 @@ def feet_seen_in_depth(
     Where furniture hides a wall's foot, a layout network puts the boundary at the
     furniture's foot: the pixels just above that boundary show the furniture, nearer than the
     wall, while the pixels just below the wall-ceiling boundary of the same image column show
-    the wall. A point whose :func:`foot_depth_ratio` against the wall-ceiling boundary is
-    below ``1 - tolerance`` is hidden.
+    the wall. An image column of an upright photo is a vertical plane, so on a bare wall both
+    lie at the same plan distance from the camera. A point is hidden where the median plan
+    distance of the depth pixels ``band`` rows above its pixel is below ``1 - tolerance``
+    times that of the pixels ``band`` rows below the wall-ceiling boundary in its column. Only
+    the ratio of two depths of one photo enters: a depth map with the wrong scale (a
+    network's) judges as a true one does.
 
     Args:
         floor_xy: (N, 2) plan points of the wall-floor boundary on the floor plane, metres.
@@ -362,10 +313,25 @@ def feet_seen_in_depth(
     ...                    (100, 100)).tolist()
     [False, True]
     """
-    ratio = foot_depth_ratio(floor_xy, floor_y, ceiling_uv, depth, K, translation, rotation,
-                             image_size, band=band, max_gap_px=max_gap_px)
+    fl = np.asarray(floor_xy, dtype=np.float64).reshape(-1, 2)
+    ref = np.asarray(ceiling_uv, dtype=np.float64).reshape(-1, 2)
+    seen = np.ones(len(fl), dtype=bool)
+    if len(fl) == 0 or len(ref) < 2:
+        return seen
+    uv, Z = world_to_pixel(plan_to_world(fl, floor_y), K, translation, rotation)
+    u = uv[:, 0]
+    j = np.clip(np.searchsorted(ref[:, 0], u), 1, len(ref) - 1)
+    near = np.minimum(np.abs(ref[j, 0] - u), np.abs(ref[j - 1, 0] - u)) <= max_gap_px
+    ok = (Z > 0) & near & (u >= ref[0, 0] - 0.5) & (u <= ref[-1, 0] + 0.5)
+    if not ok.any():
+        return seen
+    v_ref = np.interp(u[ok], ref[:, 0], ref[:, 1])
+    r_foot = _band_range(depth, u[ok], uv[ok, 1], -1, band, K, translation, rotation,
+                         image_size)
+    r_wall = _band_range(depth, u[ok], v_ref, +1, band, K, translation, rotation, image_size)
     with np.errstate(invalid="ignore"):
-        return ~(ratio < 1.0 - tolerance)
+        seen[ok] = ~(r_foot < (1.0 - tolerance) * r_wall)  # NaN: not judged, seen
+    return seen
 
 
 def rescue_hidden_floor(
