@@ -13,6 +13,7 @@ doors: null             # door boxes: oracle | model | none; null: as `inputs`
 device: null            # device profile ("Pixel 2 XL", "Samsung Galaxy A50"); null: seeded draw
 pose_noise: true
 clutter: null           # none | light | heavy; null: the preset's default
+l_shaped: null          # probability of L-shaped (six-corner) rooms; null: none (the presets')
 floors: 5
 seed: 900000            # benchmark floors use seeds >= 900000 (training floors never do)
 width: 320            # the synthetic training sets and the samples are 320x240

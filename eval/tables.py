@@ -41,7 +41,7 @@ def run(cfg: DictConfig) -> dict:
         pose_noise=bool(cfg.pose_noise), clutter=cfg.clutter, floors=int(cfg.floors),
         seed=int(cfg.seed), width=int(cfg.width), height=int(cfg.height),
         options=OmegaConf.to_container(cfg.options, resolve=True),
-        doors=cfg.get("doors"),
+        doors=cfg.get("doors"), l_shaped=cfg.get("l_shaped"),
     )
     out = run_plan_setting(setting, _abs(cfg.cache_dir))
     out["commit"] = git_commit()

@@ -64,6 +64,7 @@ from griha.geometry.floorcal import (
 )
 from griha.geometry.lines import Line, rotation_2d
 from griha.geometry.manhattan import dominant_direction
+from griha.geometry.notch import find_notch, notch_plan_polygon
 from griha.geometry.polygons import (
     align_to_boundary,
     ensure_ccw,
@@ -269,6 +270,19 @@ class PlanOptions:
             labs; benchmark floors: area 6.03 / 6.47 / 7.72 -> 5.95 / 6.53 / 7.29 %, aspect
             2.89 / 4.02 / 4.83 -> 2.53 / 2.39 / 2.76 %), off for true layouts (benchmark
             floors: offices 1.58 -> 1.70 % area).
+        notches: floor-plane: an L-shaped room is its rectangle with one corner cut away
+            where the photos' walls show it (an inner wall, an empty corner that no line of
+            sight crosses; :func:`griha.geometry.notch.find_notch`); off: every room is a
+            rectangle. None: on for true layouts, off for the layout network's. On the
+            synthetic world's L rooms (18 floors drawn with ``l_shaped=1``, 36 L and 51
+            rectangular rooms, a one-off run) with true layouts the L rooms' mean area error
+            went from 15.9 / 16.8 / 21.4 % to 1.5 / 3.9 / 4.7 % (classrooms / offices /
+            labs) and no rectangular room was cut; with the network's layouts, which never
+            saw an L room in training, notches were found in 9 of the 51 rectangular rooms
+            and the L rooms got worse (19.6 / 19.1 / 20.2 -> 40.4 / 20.7 / 47.3 %); taking
+            only notches with both inner walls seen cut none of the rectangular rooms but
+            gained little (18.7 / 18.8 / 20.2 %).
+        notch_min_side: metres, ``notches``: the shortest notch side (and room arm) considered.
         corner_ray_sd: radians, ``corner_adjust``: standard deviation of a corner edge's
             azimuth (train split: 0.005 and 0.02 no better than 0.01).
         corner_wall_sd: metres, ``corner_adjust``: standard deviation of a wall's offset from
@@ -543,6 +557,8 @@ class PlanOptions:
     upright: bool = True
     corner_rays: bool = True
     corner_adjust: bool | None = None
+    notches: bool | None = None
+    notch_min_side: float = 0.6
     corner_ray_sd: float = 0.01
     corner_wall_sd: float = 0.05
     wall_photo_offset: Literal["mean", "outer"] = "outer"
@@ -598,6 +614,7 @@ class PlanOptions:
             if self.floor_rate_prior is None else self.floor_rate_prior,
             corner_adjust=(layout == "model") if self.corner_adjust is None
             else self.corner_adjust,
+            notches=(layout != "model") if self.notches is None else self.notches,
         )
 
 
@@ -1707,6 +1724,14 @@ def solve_rooms(
                                              corner_rays=rays, **fit_args)
                     rep.warnings.append(f"room {room!r}: {exc}; filled in")
                 rep.polygon, rep.frames = ensure_ccw(fit.polygon), fit.frames
+                if options.notches:
+                    found = find_notch(fit.polygon, segs, theta,
+                                       min_side=options.notch_min_side)
+                    if found is not None:
+                        rep.polygon = ensure_ccw(notch_plan_polygon(found[1], found[0], theta))
+                        rep.warnings.append(
+                            f"room {room!r}: L-shaped, corner {found[0].corner} cut away "
+                            f"(inner wall{'s' if len(found[0].seen) == 2 else ''} seen)")
                 rep.segments = segs
                 rep.warnings.extend(fit.warnings)
             else:

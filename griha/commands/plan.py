@@ -75,6 +75,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
                    help="floorplane: floor/ceiling pairs whose wall foot the depth map shows "
                         "on furniture do not measure the ceiling height (reads --depth; "
                         "default: off)")
+    g.add_argument("--notches", action=argparse.BooleanOptionalAction, default=None,
+                   help="floorplane: a room whose photos show an inner wall and an empty "
+                        "corner is L-shaped, its rectangle with that corner cut away "
+                        "(default: on for oracle layouts, off for model layouts)")
     g.add_argument("--layout-post", action=argparse.BooleanOptionalAction, default=True,
                    help="with --layout model: the template the boundary maps support and the "
                         "lines through the corner maps' peaks (LayoutPredictor's defaults); "
@@ -305,6 +309,7 @@ def _options(args: argparse.Namespace):
                        manhattan=args.manhattan, wall_support=args.wall_support,
                        ceiling_rescue=args.ceiling_rescue, ceiling_refine=args.ceiling_refine,
                        ceiling_depth_check=args.ceiling_depth_check, upright=args.upright,
+                       notches=args.notches,
                        **({} if args.layout_post else {"layout_type_fit": 0.0,
                                                        "layout_floor_anchor": 0.0,
                                                        "layout_ceiling_anchor": 0.0}))

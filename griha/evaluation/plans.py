@@ -45,6 +45,8 @@ class PlanSetting:
         width, height: image size of the synthetic photos.
         doors: door boxes from ``oracle``, ``model`` or ``none``; None: as ``inputs`` (set it to
             measure the detector's door placement with true layouts).
+        l_shaped: probability that a room is L-shaped (six corners); None: the preset's
+            (none). Such floors are cached under their own names and tagged ``L<percent>``.
     """
 
     preset: str = "offices"
@@ -59,6 +61,7 @@ class PlanSetting:
     height: int = 480
     options: dict[str, Any] = field(default_factory=dict)
     doors: str | None = None
+    l_shaped: float | None = None
 
 
 def setting_tag(s: PlanSetting) -> str:
@@ -69,12 +72,15 @@ def setting_tag(s: PlanSetting) -> str:
              f"s{s.seed}"]
     if s.doors is not None and s.doors != s.inputs:
         parts.append(f"doors-{s.doors}")
+    if s.l_shaped is not None:
+        parts.append(f"L{round(100 * s.l_shaped)}")
     parts += [f"{k}-{v}" for k, v in sorted(s.options.items())]
     return "__".join(parts)
 
 
 def bench_capture(cache_dir: str | Path, preset: str, seed: int, *, device: str | None,
-                  pose_noise: bool, clutter: str | None, width: int, height: int) -> Path:
+                  pose_noise: bool, clutter: str | None, width: int, height: int,
+                  l_shaped: float | None = None) -> Path:
     """Path of a cached benchmark capture, synthesised when missing or stale.
 
     Stale: drawn by an earlier renderer (:mod:`griha.synth.provenance`).
@@ -85,6 +91,8 @@ def bench_capture(cache_dir: str | Path, preset: str, seed: int, *, device: str 
 
     dev = (device or "seeded").replace(" ", "-")
     name = f"{preset}_{seed}_{dev}_{'noise' if pose_noise else 'exact'}_{clutter or 'default'}"
+    if l_shaped is not None:
+        name += f"_L{round(100 * l_shaped)}"
     root = Path(cache_dir) / f"{width}x{height}" / name
     if not (root / "capture.json").is_file() or not is_current(root):
         # (an earlier renderer's floor is drawn again: numbers compare only within a renderer)
@@ -95,7 +103,8 @@ def bench_capture(cache_dir: str | Path, preset: str, seed: int, *, device: str 
         synthesize_capture(
             tmp,
             SynthOptions(preset=preset, seed=seed, clutter=clutter, device=device, width=width,
-                         height=height, pose_noise=PoseNoise(enabled=pose_noise)),
+                         height=height, pose_noise=PoseNoise(enabled=pose_noise),
+                         l_shaped=l_shaped),
             overwrite=True,
         )  # fmt: skip
         try:
@@ -128,7 +137,8 @@ def run_plan_setting(setting: PlanSetting, cache_dir: str | Path, progress: bool
     for seed in tqdm(seeds, desc=setting_tag(setting)[:60], disable=not progress):
         root = bench_capture(cache_dir, setting.preset, seed, device=setting.device,
                              pose_noise=setting.pose_noise, clutter=setting.clutter,
-                             width=setting.width, height=setting.height)  # fmt: skip
+                             width=setting.width, height=setting.height,
+                             l_shaped=setting.l_shaped)  # fmt: skip
         capture = read_capture(root)
         gt = capture.ground_truth
         t0 = time.perf_counter()

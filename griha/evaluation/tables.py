@@ -23,7 +23,8 @@ import json
 from pathlib import Path
 from typing import Any
 
-__all__ = ["PAPER_TABLE3", "PAPER_TABLE1", "load_plan_runs", "plan_rows", "render_all"]
+__all__ = ["PAPER_TABLE3", "PAPER_TABLE1", "load_plan_runs", "plan_rows", "render_all",
+           "table_l_shaped"]
 
 #: Quoted from the paper (GRIHA's own rows, as cited in this repository's issues): area and
 #: aspect-ratio mean absolute % error per dataset.
@@ -45,12 +46,17 @@ def load_plan_runs(results_dir: str | Path) -> list[dict[str, Any]]:
     return runs
 
 
-def plan_rows(runs: list[dict[str, Any]], *, device_rows: bool = False) -> list[dict[str, Any]]:
-    """Flatten runs to table rows (one per setting)."""
+def plan_rows(runs: list[dict[str, Any]], *, device_rows: bool = False,
+              l_shaped: bool = False) -> list[dict[str, Any]]:
+    """Flatten runs to table rows (one per setting).
+
+    ``device_rows``: the runs with a device profile set (else those without);
+    ``l_shaped``: the runs on floors with L-shaped rooms (else those without).
+    """
     rows = []
     for r in runs:
         s = r["setting"]
-        if bool(s.get("device")) != device_rows:
+        if bool(s.get("device")) != device_rows or (s.get("l_shaped") is not None) != l_shaped:
             continue
         inputs = s["inputs"]
         if s.get("doors") and s["doors"] != inputs:
@@ -59,13 +65,16 @@ def plan_rows(runs: list[dict[str, Any]], *, device_rows: bool = False) -> list[
             "preset": s["preset"], "method": s["method"], "inputs": inputs,
             "device": s.get("device") or "", "pose_noise": s["pose_noise"],
             "clutter": s.get("clutter") or "default", "floors": s["floors"],
+            "l_shaped": s.get("l_shaped"), "seed": s.get("seed"),
+            "options": s.get("options") or {},
             "rooms": r["rooms"], "area_mape": r["area_mape"], "aspect_mape": r["aspect_mape"],
             "ms_per_room": r["ms_per_room"], "missing_rooms": r["missing_rooms"],
             "doors_within_30cm": r.get("doors_within_30cm"),
             "commit": r.get("commit", ""),
         })  # fmt: skip
     rows.sort(key=lambda x: (PRESETS.index(x["preset"]) if x["preset"] in PRESETS else 9,
-                             x["method"], x["inputs"], x["device"], not x["pose_noise"]))
+                             x["method"], x["inputs"], x["device"], not x["pose_noise"],
+                             sorted(x["options"].items())))
     return rows
 
 
@@ -181,6 +190,21 @@ def table3(runs: list[dict[str, Any]]) -> str:
     return _md_table(header, body)
 
 
+def table_l_shaped(runs: list[dict[str, Any]]) -> str | None:
+    """Markdown table of the plan runs on floors with L-shaped rooms (None: no such run)."""
+    rows = plan_rows(runs, l_shaped=True)
+    if not rows:
+        return None
+    body = [[r["preset"], r["method"], r["inputs"],
+             ", ".join(f"{k}={v}" for k, v in sorted(r["options"].items())) or "defaults",
+             r["l_shaped"], r["seed"], r["floors"], r["rooms"], r["area_mape"],
+             r["aspect_mape"], r["missing_rooms"]]
+            for r in rows]  # fmt: skip
+    header = ["preset", "method", "inputs", "options", "P(L room)", "first seed", "floors",
+              "rooms", "area MAPE %", "aspect MAPE %", "rooms missing"]
+    return _md_table(header, body)
+
+
 def device_figure(runs: list[dict[str, Any]], out_png: Path) -> str | None:
     """Bar charts of area / aspect MAPE per device profile; returns a markdown table."""
     rows = plan_rows(runs, device_rows=True)
@@ -266,6 +290,17 @@ def render_all(results_dir: str | Path, commit: str) -> str:
             w = csv.DictWriter(f, fieldnames=list(rows[0]))
             w.writeheader()
             w.writerows(rows)
+
+    tl = table_l_shaped(runs)
+    if tl:
+        parts.append("\n### Floors with L-shaped rooms (synthetic)\n")
+        parts.append("Command: `python eval/tables.py -m dataset=classrooms,offices,labs "
+                     "inputs=oracle,model l_shaped=0.5 cache_dir=data/generated/lshaped` "
+                     "(the same benchmark seeds, each room L-shaped with probability 0.5 where "
+                     "it is large enough; four corner photos per room as in the paper; the "
+                     "rectangle rows add `+options.notches=false`), then "
+                     "`python eval/tables.py stage=render`.\n")
+        parts.append(tl)
 
     dev = device_figure(runs, results / "devices.png")
     parts.append("\n### Cross-device (synthetic device profiles)\n")

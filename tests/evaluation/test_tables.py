@@ -63,3 +63,24 @@ def test_unknown_stage_is_an_error():
 
     with pytest.raises(ValueError, match="stage: expected 'plans' or 'render'"):
         tables_entry.run(OmegaConf.create({"stage": "bogus", "results_dir": "results"}))
+
+
+def test_l_shaped_floors_are_their_own_setting_and_table(tmp_path):
+    base = PlanSetting(preset="offices", floors=1, width=160, height=120, pose_noise=False,
+                       clutter="none")
+    lsh = PlanSetting(**{**base.__dict__, "l_shaped": 1.0, "seed": 900002})  # two L rooms
+    assert setting_tag(lsh) == setting_tag(base).replace("s900000", "s900002") + "__L100"
+    out = run_plan_setting(lsh, tmp_path / "cache", progress=False)
+    assert (tmp_path / "cache" / "160x120" / "offices_900002_seeded_exact_none_L100").is_dir()
+    rect = run_plan_setting(PlanSetting(**{**lsh.__dict__, "options": {"notches": False}}),
+                            tmp_path / "cache", progress=False)
+    # True layouts: cutting the L rooms' notches beats their bounding rectangles.
+    assert out["area_mape"] < rect["area_mape"] - 3.0
+    results = tmp_path / "results"
+    shutil.copytree(FIXTURES, results)
+    (results / "runs" / "plans" / f"{out['tag']}.json").write_text(json.dumps(out))
+    text = render_all(results, commit="abc123")
+    table3, rest = text.split("### Floors with L-shaped rooms")
+    assert f"{out['area_mape']:.2f}" in rest.split("###")[0]
+    assert "| oracle | defaults | 1.00 | 900002 | 1 |" in rest
+    assert "| offices | floorplane | oracle | on | default | 2 | 9 | 1.25 | 0.50 |" in table3
