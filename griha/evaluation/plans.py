@@ -123,7 +123,9 @@ def run_plan_setting(setting: PlanSetting, cache_dir: str | Path, progress: bool
 
     Returns:
         JSON-ready dict: the setting, per-floor scores, mean ``area_mape`` / ``aspect_mape``
-        (percent, over floors), ``ms_per_room`` (geometry only), door placement errors.
+        (percent, over floors), ``ms_per_room`` (geometry only), door placement errors, and
+        the rooms with more than four true corners (``l_rooms``) with their mean area error
+        (``l_room_area_mape``, percent over those rooms; None without such rooms).
     """
     from tqdm import tqdm
 
@@ -148,12 +150,15 @@ def run_plan_setting(setting: PlanSetting, cache_dir: str | Path, progress: bool
         seconds = time.perf_counter() - t0
         score = score_plan(result.plan, gt)
         door_errors = _door_errors(result.plan, gt)
+        corners = {r.id: len(r.polygon) for r in gt.rooms}
+        l_errors = [100.0 * rs.area_error for rs in score.rooms if corners.get(rs.id, 4) > 4]
         floors.append({
             "seed": seed, "capture": str(root), "rooms": len(gt.rooms),
             "area_mape": score.area_mape, "aspect_mape": score.aspect_mape,
             "missing": score.missing, "ms_per_room": result.ms_per_room,
             "seconds": seconds, "stage_seconds": result.seconds,
             "door_errors_m": door_errors, "warnings": len(result.warnings),
+            "l_room_area_errors": l_errors,
         })  # fmt: skip
     door_all = [e for f in floors for e in f["door_errors_m"]]
     return {
@@ -166,6 +171,9 @@ def run_plan_setting(setting: PlanSetting, cache_dir: str | Path, progress: bool
         "missing_rooms": int(sum(len(f["missing"]) for f in floors)),
         "doors_within_15cm": _frac(door_all, 0.15),
         "doors_within_30cm": _frac(door_all, 0.30),
+        "l_rooms": int(sum(len(f["l_room_area_errors"]) for f in floors)),
+        "l_room_area_mape": (float(np.mean([e for f in floors for e in f["l_room_area_errors"]]))
+                             if any(f["l_room_area_errors"] for f in floors) else None),
         "floors": floors,
     }
 

@@ -67,6 +67,7 @@ def plan_rows(runs: list[dict[str, Any]], *, device_rows: bool = False,
             "clutter": s.get("clutter") or "default", "floors": s["floors"],
             "l_shaped": s.get("l_shaped"), "seed": s.get("seed"),
             "options": s.get("options") or {},
+            "l_rooms": r.get("l_rooms"), "l_room_area_mape": r.get("l_room_area_mape"),
             "rooms": r["rooms"], "area_mape": r["area_mape"], "aspect_mape": r["aspect_mape"],
             "ms_per_room": r["ms_per_room"], "missing_rooms": r["missing_rooms"],
             "doors_within_30cm": r.get("doors_within_30cm"),
@@ -197,11 +198,12 @@ def table_l_shaped(runs: list[dict[str, Any]]) -> str | None:
         return None
     body = [[r["preset"], r["method"], r["inputs"],
              ", ".join(f"{k}={v}" for k, v in sorted(r["options"].items())) or "defaults",
-             r["l_shaped"], r["seed"], r["floors"], r["rooms"], r["area_mape"],
-             r["aspect_mape"], r["missing_rooms"]]
+             r["l_shaped"], r["seed"], r["floors"], r["rooms"], r["l_rooms"], r["area_mape"],
+             r["aspect_mape"], r["l_room_area_mape"], r["missing_rooms"]]
             for r in rows]  # fmt: skip
     header = ["preset", "method", "inputs", "options", "P(L room)", "first seed", "floors",
-              "rooms", "area MAPE %", "aspect MAPE %", "rooms missing"]
+              "rooms", "L rooms", "area MAPE %", "aspect MAPE %", "L rooms' area error %",
+              "rooms missing"]
     return _md_table(header, body)
 
 

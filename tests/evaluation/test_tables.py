@@ -76,6 +76,8 @@ def test_l_shaped_floors_are_their_own_setting_and_table(tmp_path):
                             tmp_path / "cache", progress=False)
     # True layouts: cutting the L rooms' notches beats their bounding rectangles.
     assert out["area_mape"] < rect["area_mape"] - 3.0
+    assert out["l_rooms"] == rect["l_rooms"] == 2
+    assert out["l_room_area_mape"] < rect["l_room_area_mape"] - 10.0
     results = tmp_path / "results"
     shutil.copytree(FIXTURES, results)
     (results / "runs" / "plans" / f"{out['tag']}.json").write_text(json.dumps(out))
