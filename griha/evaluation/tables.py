@@ -75,7 +75,7 @@ def plan_rows(runs: list[dict[str, Any]], *, device_rows: bool = False,
         })  # fmt: skip
     rows.sort(key=lambda x: (PRESETS.index(x["preset"]) if x["preset"] in PRESETS else 9,
                              x["method"], x["inputs"], x["device"], not x["pose_noise"],
-                             sorted(x["options"].items())))
+                             x["l_shaped"] or 0.0, sorted(x["options"].items())))
     return rows
 
 
@@ -300,7 +300,8 @@ def render_all(results_dir: str | Path, commit: str) -> str:
                      "inputs=oracle,model l_shaped=0.5 cache_dir=data/generated/lshaped` "
                      "(the same benchmark seeds, each room L-shaped with probability 0.5 where "
                      "it is large enough; four corner photos per room as in the paper; the "
-                     "rectangle rows add `+options.notches=false`), then "
+                     "rectangle rows add `+options.notches=false`, the model rows with "
+                     "notches `inputs=model +options.notches=true`), then "
                      "`python eval/tables.py stage=render`.\n")
         parts.append(tl)
 
