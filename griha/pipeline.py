@@ -277,8 +277,8 @@ class PlanOptions:
             synthetic world's L rooms (18 floors drawn with ``l_shaped=1``, 36 L and 51
             rectangular rooms, a one-off run) with true layouts the L rooms' mean area error
             went from 15.9 / 16.8 / 21.4 % to 1.5 / 3.9 / 4.7 % (classrooms / offices /
-            labs) and no rectangular room was cut; with the network's layouts, which never
-            saw an L room in training, notches were found in 9 of the 51 rectangular rooms
+            labs) and no rectangular room was cut; with the network's layouts (trained on
+            floors with 30 % L rooms) notches were found in 9 of the 51 rectangular rooms
             and the L rooms got worse (19.6 / 19.1 / 20.2 -> 40.4 / 20.7 / 47.3 %); taking
             only notches with both inner walls seen cut none of the rectangular rooms but
             gained little (18.7 / 18.8 / 20.2 %).
