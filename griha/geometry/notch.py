@@ -168,10 +168,12 @@ def find_notch(
     rm = to_manhattan(np.asarray(rect, dtype=np.float64), theta)
     lo, hi = rm.min(0), rm.max(0)
     # Widen to the outermost walls seen, and to where walls are seen to run: an inner wall
-    # may have been taken as a side.
-    for p, _cam, ax, off, _f in table:
+    # may have been taken as a side. Not to points far beyond the room's size from their
+    # camera (a boundary near the horizon, where a pixel spans metres).
+    reach = max(8.0, 1.5 * float(np.hypot(*(hi - lo))))
+    for p, cam, ax, off, _f in table:
         across = 1 - ax
-        if len(p) >= min_points:
+        if len(p) >= min_points and np.linalg.norm(p - cam, axis=1).max() <= reach:
             hi[across] = max(hi[across], off)
             lo[across] = min(lo[across], off)
             ends = np.percentile(p[:, ax], [2, 98])

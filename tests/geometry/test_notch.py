@@ -123,3 +123,12 @@ def test_rectangle_fitted_to_the_inner_wall_is_widened():
     assert rect_m[2] == pytest.approx(4.0, abs=1e-6)
     area = Polygon(notched_polygon(rect_m, notch)).area
     assert area == pytest.approx(11.0, abs=1e-6)
+
+
+def test_far_stray_points_do_not_widen_the_room():
+    # A boundary that runs on to the horizon (points up to 22 m from their camera, as a
+    # learned boundary near the horizon projects) would make the room 22 m long.
+    segs = [*_l_room(), _seg("f9", (1.0, 0.0), (23.0, 0.0), (1.0, 1.0))]
+    notch, rect_m = find_notch(fit_room_rectangle(segs, 0.0).polygon, segs, 0.0)
+    assert rect_m == pytest.approx(RECT, abs=1e-6)
+    assert (notch.x, notch.y) == pytest.approx((3.0, 2.0), abs=1e-6)
