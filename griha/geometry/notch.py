@@ -138,7 +138,7 @@ def find_notch(
     *,
     min_side: float = 0.6,
     tolerance: float = 0.15,
-    min_points: int = 12,
+    min_points: int = 8,
     max_rays: int = 60,
 ) -> tuple[Notch, NDArray[np.float64]] | None:
     """The corner cut out of an L-shaped room, from its wall segments.
