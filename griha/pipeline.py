@@ -283,6 +283,11 @@ class PlanOptions:
             only notches with both inner walls seen cut none of the rectangular rooms but
             gained little (18.7 / 18.8 / 20.2 %).
         notch_min_side: metres, ``notches``: the shortest notch side (and room arm) considered.
+        notch_widen: ``notches``: photos that must see a wall beyond a side of the fitted
+            rectangle before the notch search starts from beyond it (the rectangle fit may
+            take a notch's inner wall as a side); 0: never. None: 1 for true layouts, 0 for
+            the network's, whose boundaries stray beyond the walls (a slanted run of one
+            photo widened a room by 0.9 m, and the notch cut from it was wrong).
         corner_ray_sd: radians, ``corner_adjust``: standard deviation of a corner edge's
             azimuth (train split: 0.005 and 0.02 no better than 0.01).
         corner_wall_sd: metres, ``corner_adjust``: standard deviation of a wall's offset from
@@ -559,6 +564,7 @@ class PlanOptions:
     corner_adjust: bool | None = None
     notches: bool | None = None
     notch_min_side: float = 0.6
+    notch_widen: int | None = None
     corner_ray_sd: float = 0.01
     corner_wall_sd: float = 0.05
     wall_photo_offset: Literal["mean", "outer"] = "outer"
@@ -615,6 +621,8 @@ class PlanOptions:
             corner_adjust=(layout == "model") if self.corner_adjust is None
             else self.corner_adjust,
             notches=(layout != "model") if self.notches is None else self.notches,
+            notch_widen=(0 if layout == "model" else 1) if self.notch_widen is None
+            else self.notch_widen,
         )
 
 
@@ -1726,7 +1734,8 @@ def solve_rooms(
                 rep.polygon, rep.frames = ensure_ccw(fit.polygon), fit.frames
                 if options.notches:
                     found = find_notch(fit.polygon, segs, theta,
-                                       min_side=options.notch_min_side)
+                                       min_side=options.notch_min_side,
+                                       widen=int(options.notch_widen or 0))
                     if found is not None:
                         rep.polygon = ensure_ccw(notch_plan_polygon(found[1], found[0], theta))
                         rep.warnings.append(

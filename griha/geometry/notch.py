@@ -140,6 +140,7 @@ def find_notch(
     tolerance: float = 0.15,
     min_points: int = 8,
     max_rays: int = 60,
+    widen: int = 1,
 ) -> tuple[Notch, NDArray[np.float64]] | None:
     """The corner cut out of an L-shaped room, from its wall segments.
 
@@ -157,6 +158,8 @@ def find_notch(
             off a wall, and still count as on its edge (pose and boundary noise).
         min_points: boundary points an inner wall needs.
         max_rays: lines of sight tested per segment (evenly subsampled).
+        widen: photos that must see a wall beyond a side of ``rect`` for the search to
+            start from beyond it (0: never).
 
     Returns:
         ``(notch, rect_m)``: the notch and the rectangle ``(x_lo, y_lo, x_hi, y_hi)`` it is cut
@@ -169,16 +172,25 @@ def find_notch(
     lo, hi = rm.min(0), rm.max(0)
     # Widen to the outermost walls seen, and to where walls are seen to run: an inner wall
     # may have been taken as a side. Not to points far beyond the room's size from their
-    # camera (a boundary near the horizon, where a pixel spans metres).
+    # camera (a boundary near the horizon, where a pixel spans metres); each photo counts
+    # once, and a side moves out as far as ``widen`` photos see.
     reach = max(8.0, 1.5 * float(np.hypot(*(hi - lo))))
-    for p, cam, ax, off, _f in table:
-        across = 1 - ax
-        if len(p) >= min_points and np.linalg.norm(p - cam, axis=1).max() <= reach:
-            hi[across] = max(hi[across], off)
-            lo[across] = min(lo[across], off)
-            ends = np.percentile(p[:, ax], [2, 98])
-            hi[ax] = max(hi[ax], ends[1])
-            lo[ax] = min(lo[ax], ends[0])
+    beyond: dict[tuple[int, int], dict[str, float]] = {}  # (axis, side) -> frame -> extreme
+    for p, cam, ax, off, frame in table:
+        if len(p) < min_points or np.linalg.norm(p - cam, axis=1).max() > reach:
+            continue
+        ends = np.percentile(p[:, ax], [2, 98])
+        for (axis, side), v in (((1 - ax, 1), off), ((1 - ax, -1), off), ((ax, 1), ends[1]),
+                                ((ax, -1), ends[0])):
+            seen = beyond.setdefault((axis, side), {})
+            if frame not in seen or (v - seen[frame]) * side > 0:
+                seen[frame] = float(v)
+    for (axis, side), per_frame in beyond.items():
+        far = sorted(per_frame.values(), key=lambda v: -v * side)
+        if widen >= 1 and len(far) >= widen:
+            edge = hi if side > 0 else lo
+            if (far[widen - 1] - edge[axis]) * side > 0:
+                edge[axis] = far[widen - 1]
     size = hi - lo
     if np.any(size < 2 * min_side):
         return None

@@ -132,3 +132,12 @@ def test_far_stray_points_do_not_widen_the_room():
     notch, rect_m = find_notch(fit_room_rectangle(segs, 0.0).polygon, segs, 0.0)
     assert rect_m == pytest.approx(RECT, abs=1e-6)
     assert (notch.x, notch.y) == pytest.approx((3.0, 2.0), abs=1e-6)
+
+
+def test_without_widening_the_search_keeps_the_fitted_rectangle():
+    # (the network's layouts: boundaries stray beyond the walls, so they may not widen it)
+    segs = _l_room()
+    segs[2] = _seg("f1", (4.0, 0.0), (4.0, 2.0), (2.0, 1.6), n=12)
+    segs += [_seg(f"g{k}", (3.0, 2.0), (3.0, 3.0), (1.5, 2.0)) for k in range(3)]
+    assert find_notch(fit_room_rectangle(segs, 0.0).polygon, segs, 0.0, widen=0) is None
+    assert find_notch(fit_room_rectangle(segs, 0.0).polygon, segs, 0.0, widen=1) is not None
