@@ -281,7 +281,12 @@ class PlanOptions:
             floors with 30 % L rooms) notches were found in 9 of the 51 rectangular rooms
             and the L rooms got worse (19.6 / 19.1 / 20.2 -> 40.4 / 20.7 / 47.3 %); taking
             only notches with both inner walls seen cut none of the rectangular rooms but
-            gained little (18.7 / 18.8 / 20.2 %).
+            gained little (18.7 / 18.8 / 20.2 %). With ``notch_widen`` 0 (the network's
+            default since) the L rooms there went to 16.0 / 17.6 / 19.7 % with no rectangular
+            room cut, but on the benchmark seeds' L floors no L room was found, on 10
+            held-out benchmark-like floors per preset (rectangular rooms) 4 of 30 captures
+            changed (4.13 / 5.16 / 9.09 -> 4.31 / 5.03 / 9.08 %) and on Table 3's floors 5.50
+            / 5.47 / 5.96 -> 5.66 / 5.36 / 5.96 % (15 floors), so it stays off.
         notch_min_side: metres, ``notches``: the shortest notch side (and room arm) considered.
         notch_widen: ``notches``: photos that must see a wall beyond a side of the fitted
             rectangle before the notch search starts from beyond it (the rectangle fit may
