@@ -10,7 +10,9 @@ Evidence, all in the Manhattan frame:
 
 - an *inner wall*: a wall segment on one axis lying well inside the rectangle, seen from a
   camera on the room's side of it; it is one of the notch's two edges. The other edge is a
-  second inner wall, or where the rectangle's wall on that side stops being seen.
+  second inner wall, or else the middle of the range the photos allow: from where the inner
+  wall is seen to end (the reflex corner is at least that far from the cut corner) to where
+  the rectangle's wall on that side is seen to end or the notch would stop being empty.
 - the notch must be *empty*: no camera stands in it, no boundary point of any photo lies
   in it, and no line of sight from a camera to a boundary point it saw crosses it (walls go
   from floor to ceiling, so what a camera sees on the floor or the ceiling is inside the
