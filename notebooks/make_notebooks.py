@@ -192,6 +192,57 @@ for sample in SAMPLES:
           "| floorplane: area %.2f %%" % score_plan(f.plan, gt).area_mape)
 '''),
     ],
+    "04_l_shaped_rooms.ipynb": [
+        new_markdown_cell(
+            "# L-shaped rooms: the notch search on and off\n\n"
+            "Small synthetic office floors (160x120 photos) whose rooms are L-shaped wherever "
+            "they are large enough, photographed into four of their five inner corners as the "
+            "paper's protocol does. With true layouts, the floor-plane method fits each room's "
+            "rectangle and then looks for the corner that is cut away "
+            "(`griha.geometry.notch.find_notch`: an inner wall, an empty corner that no line "
+            "of sight crosses); `notches=False` keeps every room a rectangle. The per-room "
+            "area errors of the L rooms and of the rectangular ones are printed apart."
+        ),
+        new_code_cell(SETUP),
+        new_code_cell('''\
+import tempfile
+from griha.synth import SynthOptions, synthesize_capture
+from griha.synth.poses import PoseNoise
+
+work = Path(tempfile.mkdtemp(prefix="griha-lrooms-"))
+floors = {}
+for seed in (900002, 900003, 900004):
+    root = work / f"offices_{seed}"
+    floors[seed] = synthesize_capture(root, SynthOptions(
+        preset="offices", seed=seed, width=160, height=120, clutter="light", l_shaped=1.0,
+        pose_noise=PoseNoise()))
+rows = []
+plans = {}
+for seed, cap in floors.items():
+    gt = cap.ground_truth
+    corners = {r.id: len(r.polygon) for r in gt.rooms}
+    for name, opts in {"notches": {}, "rectangles": {"notches": False}}.items():
+        result = make_plan(cap, layout="oracle", doors="none", options=PlanOptions(**opts))
+        plans[(seed, name)] = result.plan
+        for room in score_plan(result.plan, gt).rooms:
+            rows.append((seed, name, room.id, corners[room.id], 100 * room.area_error))
+for name in ("notches", "rectangles"):
+    for kind, test in (("L rooms", lambda n: n > 4), ("rectangular rooms", lambda n: n == 4)):
+        errs = [r[4] for r in rows if r[1] == name and test(r[3])]
+        if errs:
+            print(f"{name:<11} {kind:<18} {len(errs):3d} rooms, mean area error "
+                  f"{np.mean(errs):6.2f} %")
+'''),
+        new_code_cell('''\
+from griha.render.figure import draw_plan
+
+seed = next(iter(floors))
+for name in ("rectangles", "notches"):
+    fig = draw_plan(plans[(seed, name)], ground_truth=floors[seed].ground_truth,
+                    title=f"offices {seed}: {name} (dashed: ground truth)")
+    fig.set_size_inches(5, 5)
+'''),
+    ],
 }
 
 
