@@ -83,7 +83,8 @@ def bench_capture(cache_dir: str | Path, preset: str, seed: int, *, device: str 
                   l_shaped: float | None = None) -> Path:
     """Path of a cached benchmark capture, synthesised when missing or stale.
 
-    Stale: drawn by an earlier renderer (:mod:`griha.synth.provenance`).
+    Stale: drawn by an earlier renderer (:mod:`griha.synth.provenance`). ``l_shaped``: the
+    probability of L-shaped rooms (None: the preset's); such floors get their own names.
     """
     from griha.synth.capture import SynthOptions, synthesize_capture
     from griha.synth.poses import PoseNoise

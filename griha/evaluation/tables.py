@@ -297,8 +297,8 @@ def render_all(results_dir: str | Path, commit: str) -> str:
     if tl:
         parts.append("\n### Floors with L-shaped rooms (synthetic)\n")
         parts.append("Command: `python eval/tables.py -m dataset=classrooms,offices,labs "
-                     "inputs=oracle,model l_shaped=0.5 cache_dir=data/generated/lshaped` "
-                     "(the same benchmark seeds, each room L-shaped with probability 0.5 where "
+                     "inputs=oracle,model l_shaped=0.5,1.0 cache_dir=data/generated/lshaped` "
+                     "(the same benchmark seeds, each room L-shaped with probability P where "
                      "it is large enough; four corner photos per room as in the paper; the "
                      "rectangle rows add `+options.notches=false`, the model rows with "
                      "notches `inputs=model +options.notches=true`), then "
