@@ -594,6 +594,13 @@ class PlanOptions:
             if v is not None and not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
                 raise ValueError(f"PlanOptions.{name}: expected a number >= 0 or None, "
                                  f"got {v!r}")
+        v = self.notch_min_side
+        if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
+            raise ValueError(f"PlanOptions.notch_min_side: expected metres > 0, got {v!r}")
+        v = self.notch_widen
+        if v is not None and not (isinstance(v, int) and not isinstance(v, bool) and v >= 0):
+            raise ValueError("PlanOptions.notch_widen: expected a whole number of photos >= 0 "
+                             f"or None, got {v!r}")
         v = self.ceiling_depth_tolerance
         if not (isinstance(v, (int, float)) and 0 < v < 1):
             raise ValueError("PlanOptions.ceiling_depth_tolerance: expected a number in (0, 1), "
@@ -1742,10 +1749,16 @@ def solve_rooms(
                                        min_side=options.notch_min_side,
                                        widen=int(options.notch_widen or 0))
                     if found is not None:
-                        rep.polygon = ensure_ccw(notch_plan_polygon(found[1], found[0], theta))
+                        notch, rect_m = found
+                        rep.polygon = ensure_ccw(notch_plan_polygon(rect_m, notch, theta))
+                        corner = {(-1, -1): "bottom-left", (1, -1): "bottom-right",
+                                  (1, 1): "top-right", (-1, 1): "top-left"}[notch.corner]
+                        w, d = notch.size(rect_m)
                         rep.warnings.append(
-                            f"room {room!r}: L-shaped, corner {found[0].corner} cut away "
-                            f"(inner wall{'s' if len(found[0].seen) == 2 else ''} seen)")
+                            f"room {room!r}: L-shaped, its {corner} corner (building axes) "
+                            f"cut away, {w:.2f} x {d:.2f} m; "
+                            + ("both inner walls seen" if notch.seen == "xy" else
+                               "one inner wall seen, the other edge estimated"))
                 rep.segments = segs
                 rep.warnings.extend(fit.warnings)
             else:

@@ -55,6 +55,16 @@ class Notch:
     seen: str
     support: int
 
+    def size(self, rect_m: NDArray[np.float64]) -> tuple[float, float]:
+        """The notch's extent along x and y (metres) in the rectangle ``rect_m``.
+
+        >>> Notch((1, 1), 3.0, 2.0, "xy", 0).size(np.array([0.0, 0.0, 4.0, 3.0]))
+        (1.0, 1.0)
+        """
+        x0 = rect_m[2] if self.corner[0] > 0 else rect_m[0]
+        y0 = rect_m[3] if self.corner[1] > 0 else rect_m[1]
+        return float(abs(x0 - self.x)), float(abs(y0 - self.y))
+
 
 def rays_cross_box(
     cameras: NDArray[np.float64], points: NDArray[np.float64], lo: NDArray[np.float64],

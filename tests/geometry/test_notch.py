@@ -141,3 +141,18 @@ def test_without_widening_the_search_keeps_the_fitted_rectangle():
     segs += [_seg(f"g{k}", (3.0, 2.0), (3.0, 3.0), (1.5, 2.0)) for k in range(3)]
     assert find_notch(fit_room_rectangle(segs, 0.0).polygon, segs, 0.0, widen=0) is None
     assert find_notch(fit_room_rectangle(segs, 0.0).polygon, segs, 0.0, widen=1) is not None
+
+
+def test_notch_options_are_checked():
+    from griha.pipeline import PlanOptions
+
+    with pytest.raises(ValueError, match="notch_min_side"):
+        PlanOptions(notch_min_side=0.0).resolved("floorplane", "oracle")
+    with pytest.raises(ValueError, match="notch_widen"):
+        PlanOptions(notch_widen=-1).resolved("floorplane", "oracle")
+    with pytest.raises(ValueError, match="notch_widen"):
+        PlanOptions(notch_widen=1.5).resolved("floorplane", "oracle")
+    opts = PlanOptions().resolved("floorplane", "oracle")
+    assert opts.notches is True and opts.notch_widen == 1
+    opts = PlanOptions().resolved("floorplane", "model")
+    assert opts.notches is False and opts.notch_widen == 0
