@@ -64,7 +64,7 @@ from griha.geometry.floorcal import (
 )
 from griha.geometry.lines import Line, rotation_2d
 from griha.geometry.manhattan import dominant_direction
-from griha.geometry.notch import find_notch, notch_plan_polygon
+from griha.geometry.notch import find_notches, notch_plan_polygon
 from griha.geometry.polygons import (
     align_to_boundary,
     ensure_ccw,
@@ -288,6 +288,11 @@ class PlanOptions:
             changed (4.13 / 5.16 / 9.09 -> 4.31 / 5.03 / 9.08 %) and on Table 3's floors 5.50
             / 5.47 / 5.96 -> 5.66 / 5.36 / 5.96 % (15 floors), so it stays off.
         notch_min_side: metres, ``notches``: the shortest notch side (and room arm) considered.
+        notch_max: ``notches``: the most corners cut from one room (1: L rooms only; default
+            4, each corner searched on its own, see :func:`griha.geometry.notch.find_notches`:
+            T and Z rooms lose two corners). The synthetic world draws no room with more than
+            one notch; on its L and rectangular rooms (42 floors, one-off) 4 and 1 gave the
+            same plans.
         notch_widen: ``notches``: photos that must see a wall beyond a side of the fitted
             rectangle before the notch search starts from beyond it (the rectangle fit may
             take a notch's inner wall as a side); 0: never. None: 1 for true layouts, 0 for
@@ -570,6 +575,7 @@ class PlanOptions:
     notches: bool | None = None
     notch_min_side: float = 0.6
     notch_widen: int | None = None
+    notch_max: int = 4
     corner_ray_sd: float = 0.01
     corner_wall_sd: float = 0.05
     wall_photo_offset: Literal["mean", "outer"] = "outer"
@@ -597,6 +603,9 @@ class PlanOptions:
         v = self.notch_min_side
         if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
             raise ValueError(f"PlanOptions.notch_min_side: expected metres > 0, got {v!r}")
+        v = self.notch_max
+        if not (isinstance(v, int) and not isinstance(v, bool) and 1 <= v <= 4):
+            raise ValueError(f"PlanOptions.notch_max: expected 1 to 4 corners, got {v!r}")
         v = self.notch_widen
         if v is not None and not (isinstance(v, int) and not isinstance(v, bool) and v >= 0):
             raise ValueError("PlanOptions.notch_widen: expected a whole number of photos >= 0 "
@@ -1745,20 +1754,22 @@ def solve_rooms(
                     rep.warnings.append(f"room {room!r}: {exc}; filled in")
                 rep.polygon, rep.frames = ensure_ccw(fit.polygon), fit.frames
                 if options.notches:
-                    found = find_notch(fit.polygon, segs, theta,
-                                       min_side=options.notch_min_side,
-                                       widen=int(options.notch_widen or 0))
+                    found = find_notches(fit.polygon, segs, theta,
+                                         min_side=options.notch_min_side,
+                                         widen=int(options.notch_widen or 0),
+                                         max_notches=int(options.notch_max))
                     if found is not None:
-                        notch, rect_m = found
-                        rep.polygon = ensure_ccw(notch_plan_polygon(rect_m, notch, theta))
-                        corner = {(-1, -1): "bottom-left", (1, -1): "bottom-right",
-                                  (1, 1): "top-right", (-1, 1): "top-left"}[notch.corner]
-                        w, d = notch.size(rect_m)
-                        rep.warnings.append(
-                            f"room {room!r}: L-shaped, its {corner} corner (building axes) "
-                            f"cut away, {w:.2f} x {d:.2f} m; "
-                            + ("both inner walls seen" if notch.seen == "xy" else
-                               "one inner wall seen, the other edge estimated"))
+                        notches, rect_m = found
+                        rep.polygon = ensure_ccw(notch_plan_polygon(rect_m, notches, theta))
+                        for notch in notches:
+                            corner = {(-1, -1): "bottom-left", (1, -1): "bottom-right",
+                                      (1, 1): "top-right", (-1, 1): "top-left"}[notch.corner]
+                            w, d = notch.size(rect_m)
+                            rep.warnings.append(
+                                f"room {room!r}: its {corner} corner (building axes) cut "
+                                f"away, {w:.2f} x {d:.2f} m; "
+                                + ("both inner walls seen" if notch.seen == "xy" else
+                                   "one inner wall seen, the other edge estimated"))
                 rep.segments = segs
                 rep.warnings.extend(fit.warnings)
             else:

@@ -1,4 +1,4 @@
-"""Floor-plane method: L-shaped rooms, a rectangle with one corner cut away.
+"""Floor-plane method: L-shaped rooms and others, a rectangle with corners cut away.
 
 Four corner photos of an L-shaped room (six corners, one of them reflex) show most of its
 walls, but a rectangle fitted to them covers the missing corner too (on the synthetic world's
@@ -20,11 +20,14 @@ Evidence, all in the Manhattan frame:
 - the rectangle's walls at the cut corner are seen only up to the notch.
 
 Without an inner wall there is no notch: the room stays a rectangle. A notch narrower than
-``min_side`` metres, or leaving a room arm narrower than that, is not considered.
+``min_side`` metres, or leaving a room arm narrower than that, is not considered. Each of the
+rectangle's four corners is searched on its own, so a room may lose more than one corner
+(an 8-corner T or Z room: two), as long as the notches lie ``min_side`` apart.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,7 +36,8 @@ from numpy.typing import NDArray
 from griha.geometry.manhattan import from_manhattan, to_manhattan
 from griha.geometry.walls import WallSegment
 
-__all__ = ["Notch", "find_notch", "notched_polygon", "notch_plan_polygon", "rays_cross_box"]
+__all__ = ["Notch", "find_notch", "find_notches", "notched_polygon", "notch_plan_polygon",
+           "rays_cross_box"]
 
 
 @dataclass(frozen=True)
@@ -104,31 +108,41 @@ def rays_cross_box(
     return t1 - t0 > 1e-9
 
 
-def notched_polygon(rect_m: NDArray[np.float64], notch: Notch) -> NDArray[np.float64]:
-    """The six corners (Manhattan frame) of a rectangle with ``notch`` cut away.
+def notched_polygon(rect_m: NDArray[np.float64], notches: Notch | Sequence[Notch]
+                    ) -> NDArray[np.float64]:
+    """The corners (Manhattan frame) of a rectangle with ``notches`` cut away.
 
     Args:
         rect_m: ``(x_lo, y_lo, x_hi, y_hi)`` metres.
-        notch: the corner cut away.
+        notches: the corners cut away (at most one per corner, not overlapping).
 
     Returns:
-        (6, 2) counter-clockwise polygon, metres.
+        (4 + 2 n, 2) counter-clockwise polygon for ``n`` notches, metres.
 
     >>> notched_polygon(np.array([0.0, 0.0, 4.0, 3.0]), Notch((1, 1), 3.0, 2.0, "xy", 0)).tolist()
     [[0.0, 0.0], [4.0, 0.0], [4.0, 2.0], [3.0, 2.0], [3.0, 3.0], [0.0, 3.0]]
     """
+    if isinstance(notches, Notch):
+        notches = [notches]
     x_lo, y_lo, x_hi, y_hi = (float(v) for v in rect_m)
     rect = [[x_lo, y_lo], [x_hi, y_lo], [x_hi, y_hi], [x_lo, y_hi]]
-    k = {(-1, -1): 0, (1, -1): 1, (1, 1): 2, (-1, 1): 3}[notch.corner]
-    cx, cy = rect[k]
-    # Walking counter-clockwise, the corner's incoming side runs along x at the bottom and
-    # top... and along y on the right and left: replace the corner by three vertices.
-    if k in (0, 2):  # incoming side along y (left side going down, right side going up)
-        cut = [[cx, notch.y], [notch.x, notch.y], [notch.x, cy]]
-    else:  # incoming side along x
-        cut = [[notch.x, cy], [notch.x, notch.y], [cx, notch.y]]
-    out = rect[:k] + cut + rect[k + 1:]
+    by_corner = {_CORNER_INDEX[n.corner]: n for n in notches}
+    if len(by_corner) != len(notches):
+        raise ValueError("notched_polygon: two notches at one corner")
+    out: list[list[float]] = []
+    for k, (cx, cy) in enumerate(rect):
+        notch = by_corner.get(k)
+        if notch is None:
+            out.append([cx, cy])
+        elif k in (0, 2):  # walking counter-clockwise, the side into this corner runs along y
+            out += [[cx, notch.y], [notch.x, notch.y], [notch.x, cy]]
+        else:  # along x
+            out += [[notch.x, cy], [notch.x, notch.y], [cx, notch.y]]
     return np.asarray(out, dtype=np.float64)
+
+
+#: Rectangle corner index (counter-clockwise from the low-low corner) of a notch's corner.
+_CORNER_INDEX = {(-1, -1): 0, (1, -1): 1, (1, 1): 2, (-1, 1): 3}
 
 
 def _segment_table(segments: list[WallSegment], theta: float):
@@ -143,7 +157,7 @@ def _segment_table(segments: list[WallSegment], theta: float):
     return rows
 
 
-def find_notch(
+def find_notches(
     rect: NDArray[np.float64],
     segments: list[WallSegment],
     theta: float,
@@ -153,8 +167,13 @@ def find_notch(
     min_points: int = 8,
     max_rays: int = 60,
     widen: int = 1,
-) -> tuple[Notch, NDArray[np.float64]] | None:
-    """The corner cut out of an L-shaped room, from its wall segments.
+    max_notches: int = 4,
+) -> tuple[list[Notch], NDArray[np.float64]] | None:
+    """The corners cut out of a room's rectangle (an L room: one), from its wall segments.
+
+    Each corner of the rectangle is searched on its own (the best-supported candidate that
+    the evidence allows); the corners' notches are kept best-supported first while they lie
+    at least ``min_side`` apart.
 
     The rectangle may have been fitted to one of the notch's inner walls (the best supported
     wall on a side); the search then starts from the rectangle widened to the outermost walls
@@ -173,9 +192,11 @@ def find_notch(
         widen: photos that must see a wall beyond a side of ``rect`` for the search to
             start from beyond it (0: never).
 
+        max_notches: the most corners cut (1: an L room at most).
+
     Returns:
-        ``(notch, rect_m)``: the notch and the rectangle ``(x_lo, y_lo, x_hi, y_hi)`` it is cut
-        from (Manhattan frame, metres), or None when the evidence shows no notch.
+        ``(notches, rect_m)``: the notches and the rectangle ``(x_lo, y_lo, x_hi, y_hi)`` they
+        are cut from (Manhattan frame, metres), or None when the evidence shows no notch.
     """
     table = _segment_table(segments, theta)
     if not table:
@@ -227,17 +248,48 @@ def find_notch(
             return False
         return not rays_cross_box(ray_c, ray_p, box_lo, box_hi).any()
 
-    best: tuple[tuple, Notch] | None = None
+    per_corner: list[tuple[tuple, Notch]] = []  # the best candidate at each corner
     for sx in (-1, 1):
         for sy in (-1, 1):
+            best: tuple[tuple, Notch] | None = None
             for notch in _candidates(table, lo, hi, (sx, sy), min_side, tolerance, min_points,
                                      empty):
                 key = (len(notch.seen), notch.support)
                 if best is None or key > best[0]:
                     best = (key, notch)
-    if best is None:
+            if best is not None:
+                per_corner.append(best)
+    if not per_corner:
         return None
-    return best[1], np.array([lo[0], lo[1], hi[0], hi[1]])
+    per_corner.sort(key=lambda kn: kn[0], reverse=True)
+    rect_m = np.array([lo[0], lo[1], hi[0], hi[1]])
+    kept: list[Notch] = []
+    for _, notch in per_corner:
+        if len(kept) < max_notches and all(_apart(notch, o, rect_m, min_side) for o in kept):
+            kept.append(notch)
+    return kept, rect_m
+
+
+def find_notch(rect: NDArray[np.float64], segments: list[WallSegment], theta: float, **kwargs
+               ) -> tuple[Notch, NDArray[np.float64]] | None:
+    """The best-supported notch of :func:`find_notches` (one corner cut at most)."""
+    found = find_notches(rect, segments, theta, max_notches=1, **kwargs)
+    return None if found is None else (found[0][0], found[1])
+
+
+def _apart(a: Notch, b: Notch, rect_m: NDArray[np.float64], min_side: float) -> bool:
+    """Whether two notches at different corners leave at least ``min_side`` between them."""
+    if a.corner == b.corner:
+        return False
+    boxes = []
+    for n in (a, b):
+        x0 = rect_m[2] if n.corner[0] > 0 else rect_m[0]
+        y0 = rect_m[3] if n.corner[1] > 0 else rect_m[1]
+        boxes.append((min(x0, n.x), max(x0, n.x), min(y0, n.y), max(y0, n.y)))
+    (ax0, ax1, ay0, ay1), (bx0, bx1, by0, by1) = boxes
+    gap_x = max(bx0 - ax1, ax0 - bx1)
+    gap_y = max(by0 - ay1, ay0 - by1)
+    return max(gap_x, gap_y) >= min_side
 
 
 def _candidates(table, lo, hi, corner_sign, min_side, tol, min_points, empty, step=0.05):
@@ -312,7 +364,8 @@ def _edge_support(table, x0, y0, xe, ye, tol) -> int:
     """Boundary points on the notch's two edges; -1 when a wall runs into the notch.
 
     The wall at ``x = x0`` may only be seen beyond ``ye`` (away from the corner) and the wall
-    at ``y = y0`` only beyond ``xe``; an inner wall on an edge must not run past the notch.
+    at ``y = y0`` only beyond ``xe``; an inner wall on an edge must not run past the notch
+    (a segment wholly beyond it on the same line is another wall: a T room's other notch).
     """
     n = 0
     xr = sorted((x0, xe))
@@ -327,18 +380,18 @@ def _edge_support(table, x0, y0, xe, ye, tol) -> int:
                 return -1
         elif ax == 1 and abs(off - xe) <= tol:  # on the notch's x edge: within its y span
             on = (along >= yr[0] - tol) & (along <= yr[1] + tol)
-            if not on.all():
+            if on.any() and not on.all():  # (a wall wholly beyond is another on that line)
                 return -1
-            n += len(on)
+            n += int(on.sum())
         elif ax == 0 and abs(off - ye) <= tol:
             on = (along >= xr[0] - tol) & (along <= xr[1] + tol)
-            if not on.all():
+            if on.any() and not on.all():
                 return -1
-            n += len(on)
+            n += int(on.sum())
     return n
 
 
-def notch_plan_polygon(rect_m: NDArray[np.float64], notch: Notch, theta: float
-                       ) -> NDArray[np.float64]:
+def notch_plan_polygon(rect_m: NDArray[np.float64], notches: Notch | Sequence[Notch],
+                       theta: float) -> NDArray[np.float64]:
     """:func:`notched_polygon` in plan coordinates (metres)."""
-    return from_manhattan(notched_polygon(rect_m, notch), theta)
+    return from_manhattan(notched_polygon(rect_m, notches), theta)

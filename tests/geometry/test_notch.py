@@ -152,7 +152,48 @@ def test_notch_options_are_checked():
         PlanOptions(notch_widen=-1).resolved("floorplane", "oracle")
     with pytest.raises(ValueError, match="notch_widen"):
         PlanOptions(notch_widen=1.5).resolved("floorplane", "oracle")
+    with pytest.raises(ValueError, match="notch_max"):
+        PlanOptions(notch_max=0).resolved("floorplane", "oracle")
     opts = PlanOptions().resolved("floorplane", "oracle")
-    assert opts.notches is True and opts.notch_widen == 1
+    assert opts.notches is True and opts.notch_widen == 1 and opts.notch_max == 4
     opts = PlanOptions().resolved("floorplane", "model")
     assert opts.notches is False and opts.notch_widen == 0
+
+
+def _t_room():
+    """A 6 x 4 room without its two top corners (1.5 x 1.5 each): a T, eight corners."""
+    c = (3.0, 1.0)
+    return [
+        _seg("f0", (0.0, 0.0), (6.0, 0.0), c), _seg("f0", (0.0, 0.0), (0.0, 2.5), c),
+        _seg("f1", (6.0, 0.0), (6.0, 2.5), c), _seg("f1", (1.5, 4.0), (4.5, 4.0), c),
+        _seg("f2", (0.0, 2.5), (1.5, 2.5), c), _seg("f2", (1.5, 2.5), (1.5, 4.0), c),
+        _seg("f3", (4.5, 2.5), (6.0, 2.5), c), _seg("f3", (4.5, 2.5), (4.5, 4.0), c),
+    ]
+
+
+def test_two_notches_make_a_t_room():
+    from griha.geometry.notch import find_notches
+
+    segs = _t_room()
+    fit = fit_room_rectangle(segs, 0.0)
+    notches, rect_m = find_notches(fit.polygon, segs, 0.0)
+    assert sorted(n.corner for n in notches) == [(-1, 1), (1, 1)]
+    poly = notched_polygon(rect_m, notches)
+    assert poly.shape == (8, 2)
+    shape = Polygon(poly)
+    assert shape.is_valid and shape.exterior.is_ccw
+    assert shape.area == pytest.approx(24.0 - 2 * 1.5 * 1.5, abs=1e-6)
+    # one corner at most: the better-supported notch alone
+    one, _ = find_notches(fit.polygon, segs, 0.0, max_notches=1)
+    assert len(one) == 1 and find_notch(fit.polygon, segs, 0.0)[0] == one[0]
+
+
+def test_notches_closer_than_min_side_are_not_both_cut():
+    from griha.geometry.notch import Notch, _apart
+
+    rect = np.array([0.0, 0.0, 6.0, 4.0])
+    left, right = Notch((-1, 1), 2.9, 2.5, "xy", 10), Notch((1, 1), 3.2, 2.5, "xy", 9)
+    assert not _apart(left, right, rect, 0.6)  # 0.3 m of top wall left between them
+    assert _apart(left, Notch((1, 1), 3.6, 2.5, "xy", 9), rect, 0.6)
+    with pytest.raises(ValueError, match="two notches at one corner"):
+        notched_polygon(rect, [left, left])
