@@ -36,6 +36,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="corner photos per corner (training sets may take more)")
     parser.add_argument("--l-shaped", type=float, default=None, metavar="P",
                         help="probability that a room is L-shaped (default 0)")
+    parser.add_argument("--structured3d", type=Path, default=None, metavar="JSON",
+                        help="photograph the rooms and doors of a Structured3D annotation_3d.json "
+                             "(a real floor layout) instead of a generated floor")
     parser.add_argument("--no-floor-y", action="store_true", help="write floor_y as unknown")
     parser.add_argument("--no-depth", action="store_true", help="do not write depth maps")
     parser.add_argument("--no-layout", action="store_true", help="do not write layout maps")
@@ -57,8 +60,13 @@ def run(args: argparse.Namespace) -> int:
         l_shaped=args.l_shaped, write_depth=not args.no_depth, write_layout=not args.no_layout,
     )  # fmt: skip
     try:
-        capture = synthesize_capture(args.out_dir, options, overwrite=args.overwrite)
-    except (FileExistsError, ValueError) as exc:
+        floor = None
+        if getattr(args, "structured3d", None) is not None:
+            from griha.synth.structured3d import floor_from_structured3d
+
+            floor = floor_from_structured3d(args.structured3d)
+        capture = synthesize_capture(args.out_dir, options, overwrite=args.overwrite, floor=floor)
+    except (FileExistsError, FileNotFoundError, ValueError) as exc:
         print(f"griha synth: {exc}", file=sys.stderr)
         return 2
     if getattr(args, "preview", False):

@@ -127,7 +127,8 @@ def _walk_lengths(floor: FloorSpec, views: list[View], start: np.ndarray) -> lis
 
 
 def synthesize_capture(out_dir: str | Path, options: SynthOptions, *, overwrite: bool = False,
-                       progress=None, timings: list | None = None) -> Capture:
+                       progress=None, timings: list | None = None,
+                       floor: FloorSpec | None = None) -> Capture:
     """Generate a floor, photograph it with the paper's protocol and write the capture.
 
     Args:
@@ -139,6 +140,9 @@ def synthesize_capture(out_dir: str | Path, options: SynthOptions, *, overwrite:
         timings: optional list; one dict per photo is appended with the seconds (wall clock,
             ``time.perf_counter``) spent rendering (``render``), developing (``develop``) and
             writing (``write``) it.
+        floor: a given floor to furnish and photograph instead of a generated one (for
+            example a real layout, :func:`griha.synth.structured3d.floor_from_structured3d`);
+            every room needs a door. Its rooms are copied, not changed.
 
     Returns:
         The capture as read back and validated.
@@ -181,8 +185,15 @@ def synthesize_capture(out_dir: str | Path, options: SynthOptions, *, overwrite:
 
         sampler = RoomShapeSampler()
         sampler = sampler if sampler.available else None
-    floor = generate_floor(preset, _rng(seed, "floor"), l_shaped=options.l_shaped,
-                           shape_sampler=sampler)
+    if floor is None:
+        floor = generate_floor(preset, _rng(seed, "floor"), l_shaped=options.l_shaped,
+                               shape_sampler=sampler)
+    else:
+        import copy
+
+        floor = copy.deepcopy(floor)  # furnishing writes into its rooms
+        if not floor.rooms or any(not r.doors for r in floor.rooms):
+            raise ValueError("floor: every room needs at least one door")
     photos = _photo_bank() if options.photo_textures else None
     views: list[View] = []
     scenes = {}
