@@ -11,6 +11,7 @@ Sources (all under ``results/``):
 - Table 3 (plans): ``runs/plans/*.json`` written by ``eval/tables.py`` jobs.
 - Cross-device figure: the Table 3 runs with a device profile set.
 - Door AP: ``door_doordetect_val.csv`` written by ``eval/door.py``.
+- The real floor layout: ``real_layout_structured3d.md`` written by ``eval/real_layout.py``.
 - Runtime per stage: ``bench.csv`` written by ``eval/bench.py``.
 
 Only the rows marked *quoted* come from the paper (Goyal et al. 2021), as reference.
@@ -304,6 +305,17 @@ def render_all(results_dir: str | Path, commit: str) -> str:
                      "notches `inputs=model +options.notches=true`), then "
                      "`python eval/tables.py stage=render`.\n")
         parts.append(tl)
+
+    real = results / "real_layout_structured3d.md"
+    if real.is_file():  # written by eval/real_layout.py: its header, then its table
+        text_real = real.read_text().splitlines()
+        table = [line for line in text_real if line.startswith("|")]
+        parts.append("\n### A real floor layout (Structured3D scene, photographed synthetically)\n")
+        parts.append("Command: `python eval/real_layout.py` (writes "
+                     "`results/real_layout_structured3d.md`, per room in its CSV): the rooms "
+                     "and doors of one real apartment (Zheng et al. 2020), photographed by the "
+                     "synthetic world in 5 sessions; mean per-room area and aspect errors.\n")
+        parts.append("\n".join(table))
 
     dev = device_figure(runs, results / "devices.png")
     parts.append("\n### Cross-device (synthetic device profiles)\n")

@@ -86,3 +86,14 @@ def test_l_shaped_floors_are_their_own_setting_and_table(tmp_path):
     assert f"{out['area_mape']:.2f}" in rest.split("###")[0]
     assert "| oracle | defaults | 1.00 | 900002 | 1 |" in rest
     assert "| offices | floorplane | oracle | on | default | 2 | 9 | 1.25 | 0.50 |" in table3
+
+
+def test_real_layout_table_comes_from_its_file(tmp_path):
+    results = tmp_path / "results"
+    shutil.copytree(FIXTURES, results)
+    assert "A real floor layout" not in render_all(results, commit="abc123")
+    (results / "real_layout_structured3d.md").write_text(
+        "# header\n\nCommand: ...\n\n| variant | rooms |\n| --- | --- |\n| oracle | all |\n")
+    text = render_all(results, commit="abc123")
+    section = text.split("### A real floor layout")[1].split("###")[0]
+    assert "| oracle | all |" in section and "# header" not in section
