@@ -1762,12 +1762,10 @@ def solve_rooms(
                         notches, rect_m = found
                         rep.polygon = ensure_ccw(notch_plan_polygon(rect_m, notches, theta))
                         for notch in notches:
-                            corner = {(-1, -1): "bottom-left", (1, -1): "bottom-right",
-                                      (1, 1): "top-right", (-1, 1): "top-left"}[notch.corner]
                             w, d = notch.size(rect_m)
                             rep.warnings.append(
-                                f"room {room!r}: its {corner} corner (building axes) cut "
-                                f"away, {w:.2f} x {d:.2f} m; "
+                                f"room {room!r}: its {notch.corner_name} corner (building "
+                                f"axes) cut away, {w:.2f} x {d:.2f} m; "
                                 + ("both inner walls seen" if notch.seen == "xy" else
                                    "one inner wall seen, the other edge estimated"))
                 rep.segments = segs

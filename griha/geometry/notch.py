@@ -59,15 +59,30 @@ class Notch:
     seen: str
     support: int
 
+    def box(self, rect_m: NDArray[np.float64]) -> tuple[float, float, float, float]:
+        """``(x_lo, x_hi, y_lo, y_hi)`` of the notch (metres) in the rectangle ``rect_m``.
+
+        >>> Notch((1, 1), 3.0, 2.0, "xy", 0).box(np.array([0.0, 0.0, 4.0, 3.0]))
+        (3.0, 4.0, 2.0, 3.0)
+        """
+        x0 = float(rect_m[2] if self.corner[0] > 0 else rect_m[0])
+        y0 = float(rect_m[3] if self.corner[1] > 0 else rect_m[1])
+        return min(x0, self.x), max(x0, self.x), min(y0, self.y), max(y0, self.y)
+
     def size(self, rect_m: NDArray[np.float64]) -> tuple[float, float]:
         """The notch's extent along x and y (metres) in the rectangle ``rect_m``.
 
         >>> Notch((1, 1), 3.0, 2.0, "xy", 0).size(np.array([0.0, 0.0, 4.0, 3.0]))
         (1.0, 1.0)
         """
-        x0 = rect_m[2] if self.corner[0] > 0 else rect_m[0]
-        y0 = rect_m[3] if self.corner[1] > 0 else rect_m[1]
-        return float(abs(x0 - self.x)), float(abs(y0 - self.y))
+        x_lo, x_hi, y_lo, y_hi = self.box(rect_m)
+        return x_hi - x_lo, y_hi - y_lo
+
+    @property
+    def corner_name(self) -> str:
+        """``"bottom-left"`` ... ``"top-left"`` (the Manhattan frame's axes)."""
+        return {(-1, -1): "bottom-left", (1, -1): "bottom-right", (1, 1): "top-right",
+                (-1, 1): "top-left"}[self.corner]
 
 
 def rays_cross_box(
@@ -191,7 +206,6 @@ def find_notches(
         max_rays: lines of sight tested per segment (evenly subsampled).
         widen: photos that must see a wall beyond a side of ``rect`` for the search to
             start from beyond it (0: never).
-
         max_notches: the most corners cut (1: an L room at most).
 
     Returns:
@@ -281,12 +295,7 @@ def _apart(a: Notch, b: Notch, rect_m: NDArray[np.float64], min_side: float) -> 
     """Whether two notches at different corners leave at least ``min_side`` between them."""
     if a.corner == b.corner:
         return False
-    boxes = []
-    for n in (a, b):
-        x0 = rect_m[2] if n.corner[0] > 0 else rect_m[0]
-        y0 = rect_m[3] if n.corner[1] > 0 else rect_m[1]
-        boxes.append((min(x0, n.x), max(x0, n.x), min(y0, n.y), max(y0, n.y)))
-    (ax0, ax1, ay0, ay1), (bx0, bx1, by0, by1) = boxes
+    (ax0, ax1, ay0, ay1), (bx0, bx1, by0, by1) = a.box(rect_m), b.box(rect_m)
     gap_x = max(bx0 - ax1, ax0 - bx1)
     gap_y = max(by0 - ay1, ay0 - by1)
     return max(gap_x, gap_y) >= min_side

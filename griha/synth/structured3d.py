@@ -16,6 +16,7 @@ furnishes and photographs that floor like a generated one (``floor=``).
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -29,12 +30,20 @@ __all__ = ["floor_from_structured3d", "NON_ROOMS"]
 NON_ROOMS = frozenset({"door", "window", "outwall"})
 
 
-def _plane_polygon(data: dict, plane: int, path: Path) -> NDArray[np.float64]:
-    """(N, 3) junctions of a plane's boundary, in order (millimetres)."""
+def _plane_polygons(data: dict, path: Path) -> Callable[[int], NDArray[np.float64]]:
+    """A function: plane id -> (N, 3) junctions of that plane's boundary, in order (mm).
+
+    The incidence matrices and junction coordinates are read once for all planes.
+    """
     pl = np.asarray(data["planeLineMatrix"])
     lj = np.asarray(data["lineJunctionMatrix"])
     coords = {int(j["ID"]): np.asarray(j["coordinate"], dtype=np.float64)
               for j in data["junctions"]}
+    return lambda plane: _boundary_loop(pl, lj, coords, plane, path)
+
+
+def _boundary_loop(pl, lj, coords, plane: int, path: Path) -> NDArray[np.float64]:
+    """(N, 3) junctions of one plane's boundary, in order (millimetres)."""
     ends = [tuple(int(j) for j in np.nonzero(lj[line])[0]) for line in np.nonzero(pl[plane])[0]]
     if not ends or any(len(e) != 2 for e in ends):
         raise ValueError(f"{path}: planeLineMatrix row {plane}: its lines do not each join "
@@ -112,9 +121,11 @@ def floor_from_structured3d(
     if missing:
         raise ValueError(f"{path}: not a Structured3D annotation (no {', '.join(missing)})")
     planes = {int(p["ID"]): p for p in data["planes"]}
+    plane_polygon = _plane_polygons(data, path)
     counts: dict[str, int] = {}
     rooms: list[RoomSpec] = []
     doors: list[tuple[NDArray[np.float64], NDArray[np.float64], float]] = []
+    depths: list[float] = []  # door footprints across the wall: the wall's thickness
     for sem in data["semantics"]:
         kind = str(sem["type"])
         if kind == "outwall":
@@ -122,17 +133,18 @@ def floor_from_structured3d(
         floor_planes = [int(p) for p in sem["planeID"] if planes[int(p)]["type"] == "floor"]
         if kind == "door":
             for p in floor_planes:
-                foot = _plane_polygon(data, p, path)[:, :2] / 1000.0
+                foot = plane_polygon(p)[:, :2] / 1000.0
                 centre = foot.mean(0)
                 span = foot.max(0) - foot.min(0)
                 axis = np.array([1.0, 0.0]) if span[0] >= span[1] else np.array([0.0, 1.0])
                 doors.append((centre, axis, float(span.max())))
+                depths.append(float(span.min()))
             continue
         if kind in NON_ROOMS or not floor_planes:
             continue
         ceiling = [int(p) for p in sem["planeID"] if planes[int(p)]["type"] == "ceiling"]
-        poly3 = _plane_polygon(data, floor_planes[0], path) / 1000.0
-        height = (float(_plane_polygon(data, ceiling[0], path)[:, 2].mean() / 1000.0
+        poly3 = plane_polygon(floor_planes[0]) / 1000.0
+        height = (float(plane_polygon(ceiling[0])[:, 2].mean() / 1000.0
                         - poly3[:, 2].mean()) if ceiling else 2.8)
         poly = _drop_collinear(poly3[:, :2])
         if not polygon_is_ccw(poly):
@@ -165,5 +177,6 @@ def floor_from_structured3d(
             raise ValueError(f"{path}: room {room.id!r} has no door (the capture protocol "
                              "photographs one per room)")
         room.corridor_wall = room.doors[0].wall
-    return FloorSpec(preset=preset, rooms=rooms, wall_thickness=wall_gap,
+    return FloorSpec(preset=preset, rooms=rooms,
+                     wall_thickness=float(np.median(depths)) if depths else wall_gap,
                      corridor_width=0.0)
