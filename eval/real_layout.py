@@ -12,7 +12,7 @@ standpoints, device, ARCore-like pose drift; four corner photos and a door photo
 in the paper) into ``data/generated/structured3d/<W>x<H>/s<seed>`` (kept when this
 checkout's renderer drew it), and plans it with true layouts (``oracle``: with the notch
 search, with one corner cut at most, and as rectangles) and with the bundled networks
-(``model``). Writes per-room rows to ``<out>.csv`` and per-room-kind means to ``<out>.md``.
+(``model``: with the corner photos' notches, and as rectangles). Writes per-room rows to ``<out>.csv`` and per-room-kind means to ``<out>.md``.
 """
 
 from __future__ import annotations
@@ -33,8 +33,9 @@ DEFAULT_ANNOTATION = (Path(os.environ.get("GRIHA_DATASETS", REPO.parent / "share
 VARIANTS = {  # name -> (inputs, PlanOptions overrides)
     "oracle": ("oracle", {}),
     "oracle, one corner at most": ("oracle", {"notch_max": 1}),
-    "oracle, rectangles": ("oracle", {"notches": False}),
+    "oracle, rectangles": ("oracle", {"notches": False, "notch_corners": False}),
     "model": ("model", {}),
+    "model, rectangles": ("model", {"notch_corners": False}),
 }
 
 

@@ -37,7 +37,7 @@ from griha.geometry.boundary import (
     floor_boundary_pixels,
     wall_wall_edges,
 )
-from griha.geometry.camera import world_to_plan
+from griha.geometry.camera import quat_to_matrix, world_to_plan
 from griha.geometry.ceiling import (
     ceiling_lower_boundary,
     feet_seen_in_depth,
@@ -65,6 +65,7 @@ from griha.geometry.floorcal import (
 from griha.geometry.lines import Line, rotation_2d
 from griha.geometry.manhattan import dominant_direction
 from griha.geometry.notch import find_notches, notch_plan_polygon
+from griha.geometry.photo_corners import PhotoCorner, notches_from_corners, photo_corner
 from griha.geometry.polygons import (
     align_to_boundary,
     ensure_ccw,
@@ -298,6 +299,11 @@ class PlanOptions:
             take a notch's inner wall as a side); 0: never. None: 1 for true layouts, 0 for
             the network's, whose boundaries stray beyond the walls (a slanted run of one
             photo widened a room by 0.9 m, and the notch cut from it was wrong).
+        notch_corners: floor-plane: where ``notches`` cut nothing, look for an L room's
+            notch in the corners the corner photos show: two of one kind in staircase order
+            are the notch's two ends (:func:`griha.geometry.photo_corners.notches_from_corners`;
+            needs no rectangle that covers the whole L, unlike ``notches``), with true
+            layouts and the network's alike.
         corner_ray_sd: radians, ``corner_adjust``: standard deviation of a corner edge's
             azimuth (train split: 0.005 and 0.02 no better than 0.01).
         corner_wall_sd: metres, ``corner_adjust``: standard deviation of a wall's offset from
@@ -576,6 +582,9 @@ class PlanOptions:
     notch_min_side: float = 0.6
     notch_widen: int | None = None
     notch_max: int = 4
+    notch_corners: bool = True
+    notch_corner_single: bool = True
+    notch_corner_single_side: float = 1.0
     corner_ray_sd: float = 0.01
     corner_wall_sd: float = 0.05
     wall_photo_offset: Literal["mean", "outer"] = "outer"
@@ -1604,6 +1613,25 @@ def path_lengths(capture: Capture) -> dict[str, float]:
     return {f.id: float(v) for f, v in zip(capture.frames, s, strict=True)}
 
 
+def _photo_corners(room_obs: list[FrameObservation], segs: list[WallSegment], theta: float
+                   ) -> list[PhotoCorner]:
+    """The convex corner each corner photo of a room shows (:func:`photo_corner`), from the
+    room's segments as fitted (calibrated, yaw-corrected) and each camera's line of sight."""
+    out = []
+    for o in room_obs:
+        if o.frame.kind != "corner":
+            continue
+        own = [s for s in segs if s.frame == o.frame.id]
+        if len(own) < 2:
+            continue
+        f = quat_to_matrix(o.frame.pose.q) @ np.array([0.0, 0.0, -1.0])  # ARCore: -Z ahead
+        fwd = rotation_2d(-o.yaw_correction) @ np.array([f[0], -f[2]])
+        c = photo_corner(own, own[0].camera, fwd, theta)
+        if c is not None:
+            out.append(c)
+    return out
+
+
 def _room_segments(
     room_obs: list[FrameObservation], theta: float, options: PlanOptions
 ) -> list[WallSegment]:
@@ -1753,21 +1781,27 @@ def solve_rooms(
                                              corner_rays=rays, **fit_args)
                     rep.warnings.append(f"room {room!r}: {exc}; filled in")
                 rep.polygon, rep.frames = ensure_ccw(fit.polygon), fit.frames
-                if options.notches:
-                    found = find_notches(fit.polygon, segs, theta,
-                                         min_side=options.notch_min_side,
-                                         widen=int(options.notch_widen or 0),
-                                         max_notches=int(options.notch_max))
-                    if found is not None:
-                        notches, rect_m = found
-                        rep.polygon = ensure_ccw(notch_plan_polygon(rect_m, notches, theta))
-                        for notch in notches:
-                            w, d = notch.size(rect_m)
-                            rep.warnings.append(
-                                f"room {room!r}: its {notch.corner_name} corner (building "
-                                f"axes) cut away, {w:.2f} x {d:.2f} m; "
-                                + ("both inner walls seen" if notch.seen == "xy" else
-                                   "one inner wall seen, the other edge estimated"))
+                found = (find_notches(fit.polygon, segs, theta,
+                                      min_side=options.notch_min_side,
+                                      widen=int(options.notch_widen or 0),
+                                      max_notches=int(options.notch_max))
+                         if options.notches else None)
+                if found is None and options.notch_corners:
+                    found = notches_from_corners(
+                        fit.polygon, _photo_corners(room_obs, segs, theta), segs, theta,
+                        min_side=options.notch_min_side, single=options.notch_corner_single,
+                        single_side=options.notch_corner_single_side)
+                if found is not None:
+                    notches, rect_m = found
+                    rep.polygon = ensure_ccw(notch_plan_polygon(rect_m, notches, theta))
+                    for notch in notches:
+                        w, d = notch.size(rect_m)
+                        rep.warnings.append(
+                            f"room {room!r}: its {notch.corner_name} corner (building "
+                            f"axes) cut away, {w:.2f} x {d:.2f} m; "
+                            + {"xy": "both inner walls seen",
+                               "corners": "both its ends photographed as corners"}.get(
+                                   notch.seen, "one inner wall seen, the other edge estimated"))
                 rep.segments = segs
                 rep.warnings.extend(fit.warnings)
             else:

@@ -200,7 +200,9 @@ for sample in SAMPLES:
             "paper's protocol does. With true layouts, the floor-plane method fits each room's "
             "rectangle and then looks for the corner that is cut away "
             "(`griha.geometry.notch.find_notch`: an inner wall, an empty corner that no line "
-            "of sight crosses); `notches=False` keeps every room a rectangle. The per-room "
+            "of sight crosses; where that finds nothing, two corner photos that show corners of "
+            "one kind in staircase order, `griha.geometry.photo_corners`); `notches=False, "
+            "notch_corners=False` keeps every room a rectangle. The per-room "
             "area errors of the L rooms and of the rectangular ones are printed apart."
         ),
         new_code_cell(SETUP),
@@ -221,7 +223,8 @@ plans = {}
 for seed, cap in floors.items():
     gt = cap.ground_truth
     corners = {r.id: len(r.polygon) for r in gt.rooms}
-    for name, opts in {"notches": {}, "rectangles": {"notches": False}}.items():
+    for name, opts in {"notches": {}, "rectangles": {"notches": False,
+                                                     "notch_corners": False}}.items():
         result = make_plan(cap, layout="oracle", doors="none", options=PlanOptions(**opts))
         plans[(seed, name)] = result.plan
         for room in score_plan(result.plan, gt).rooms:

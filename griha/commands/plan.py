@@ -79,6 +79,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
                    help="floorplane: a room whose photos show an inner wall and an empty "
                         "corner is L-shaped, its rectangle with that corner cut away "
                         "(default: on for oracle layouts, off for model layouts)")
+    g.add_argument("--corner-notches", action=argparse.BooleanOptionalAction, default=True,
+                   help="floorplane: where --notches cut nothing, a room whose corner photos "
+                        "show two corners of one kind in staircase order (or one corner well "
+                        "inside the room's side) is L-shaped (default: on)")
     g.add_argument("--layout-post", action=argparse.BooleanOptionalAction, default=True,
                    help="with --layout model: the template the boundary maps support and the "
                         "lines through the corner maps' peaks (LayoutPredictor's defaults); "
@@ -309,7 +313,7 @@ def _options(args: argparse.Namespace):
                        manhattan=args.manhattan, wall_support=args.wall_support,
                        ceiling_rescue=args.ceiling_rescue, ceiling_refine=args.ceiling_refine,
                        ceiling_depth_check=args.ceiling_depth_check, upright=args.upright,
-                       notches=args.notches,
+                       notches=args.notches, notch_corners=args.corner_notches,
                        **({} if args.layout_post else {"layout_type_fit": 0.0,
                                                        "layout_floor_anchor": 0.0,
                                                        "layout_ceiling_anchor": 0.0}))

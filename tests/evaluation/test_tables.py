@@ -72,7 +72,8 @@ def test_l_shaped_floors_are_their_own_setting_and_table(tmp_path):
     assert setting_tag(lsh) == setting_tag(base).replace("s900000", "s900002") + "__L100"
     out = run_plan_setting(lsh, tmp_path / "cache", progress=False)
     assert (tmp_path / "cache" / "160x120" / "offices_900002_seeded_exact_none_L100").is_dir()
-    rect = run_plan_setting(PlanSetting(**{**lsh.__dict__, "options": {"notches": False}}),
+    rect = run_plan_setting(PlanSetting(**{**lsh.__dict__, "options": {
+        "notches": False, "notch_corners": False}}),
                             tmp_path / "cache", progress=False)
     # True layouts: cutting the L rooms' notches beats their bounding rectangles.
     assert out["area_mape"] < rect["area_mape"] - 3.0

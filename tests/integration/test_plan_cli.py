@@ -57,10 +57,12 @@ def test_back_end_switches_reach_the_pipeline(synth_capture, tmp_path):
     out = tmp_path / "out"
     assert main(["plan", str(synth_capture), "--out", str(out), *ORACLE, "--manhattan", "lines",
                  "--wall-support", "consensus", "--ceiling-rescue", "--ceiling-refine",
-                 "--no-layout-post", "--ceiling-depth-check", "--no-notches"]) == 0
+                 "--no-layout-post", "--ceiling-depth-check", "--no-notches",
+                 "--no-corner-notches"]) == 0
     report = json.loads((out / "report.json").read_text())
     assert report["options"]["ceiling_depth_check"] is True
     assert report["options"]["notches"] is False
+    assert report["options"]["notch_corners"] is False
     assert report["inputs"]["depth"] == "oracle"  # read for the check
     assert report["options"]["layout_type_fit"] == 0.0
     assert report["options"]["layout_floor_anchor"] == 0.0
