@@ -12,7 +12,8 @@ standpoints, device, ARCore-like pose drift; four corner photos and a door photo
 in the paper) into ``data/generated/structured3d/<W>x<H>/s<seed>`` (kept when this
 checkout's renderer drew it), and plans it with true layouts (``oracle``: with the notch
 search, with one corner cut at most, and as rectangles) and with the bundled networks
-(``model``: with the corner photos' notches, and as rectangles). Writes per-room rows to ``<out>.csv`` and per-room-kind means to ``<out>.md``.
+(``model``: with the corner photos' notches, and as rectangles). Writes per-room rows to
+``<out>.csv`` and per-room-kind means to ``<out>.md``.
 """
 
 from __future__ import annotations

@@ -1615,8 +1615,11 @@ def path_lengths(capture: Capture) -> dict[str, float]:
 
 def _photo_corners(room_obs: list[FrameObservation], segs: list[WallSegment], theta: float
                    ) -> list[PhotoCorner]:
-    """The convex corner each corner photo of a room shows (:func:`photo_corner`), from the
-    room's segments as fitted (calibrated, yaw-corrected) and each camera's line of sight."""
+    """The convex corner each corner photo of a room shows (:func:`photo_corner`).
+
+    From the room's segments as fitted (calibrated, yaw-corrected) and each camera's line of
+    sight, turned by the same yaw correction.
+    """
     out = []
     for o in room_obs:
         if o.frame.kind != "corner":

@@ -52,6 +52,22 @@ class PhotoCorner:
     camera: NDArray[np.float64]
 
 
+def _runs(segments: Sequence[WallSegment], theta: float, min_points: int = 8):
+    """Per segment with enough points: ``(axis, offset, points)``, Manhattan frame.
+
+    Axis 0: the run goes along x (a wall at ``y = offset``); 1: along y.
+    """
+    out = []
+    for s in segments:
+        if len(s.points) < min_points:
+            continue
+        p = to_manhattan(s.points, theta)
+        d = to_manhattan(s.line.direction[None], theta)[0]
+        ax = 0 if abs(d[0]) >= abs(d[1]) else 1
+        out.append((ax, float(np.median(p[:, 1 - ax])), p))
+    return out
+
+
 def photo_corner(
     segments: Sequence[WallSegment],
     camera: ArrayLike,
@@ -98,15 +114,9 @@ def photo_corner(
     fwd = to_manhattan(np.asarray(forward, dtype=np.float64)[None], theta)[0]
     fwd = fwd / max(float(np.linalg.norm(fwd)), 1e-12)
     runs: dict[int, list[tuple[float, NDArray[np.float64]]]] = {0: [], 1: []}
-    frame = ""
-    for s in segments:
-        if len(s.points) < min_points:
-            continue
-        p = to_manhattan(s.points, theta)
-        d = to_manhattan(s.line.direction[None], theta)[0]
-        ax = 0 if abs(d[0]) >= abs(d[1]) else 1  # 0: runs along x, a wall at y = offset
-        runs[ax].append((float(np.median(p[:, 1 - ax])), p))
-        frame = s.frame
+    for ax, off, p in _runs(segments, theta, min_points):
+        runs[ax].append((off, p))
+    frame = segments[0].frame if segments else ""
     best: tuple[float, PhotoCorner] | None = None
     for (y_off, px), (x_off, py) in itertools.product(runs[0], runs[1]):
         c = np.array([x_off, y_off])
@@ -126,20 +136,6 @@ def photo_corner(
         if best is None or score > best[0]:
             best = (score, PhotoCorner(frame, c, (int(kind[0]), int(kind[1])), cam))
     return None if best is None else best[1]
-
-
-def _runs(segments: Sequence[WallSegment], theta: float, min_points: int = 8):
-    """Per segment with enough points: ``(axis, offset, points)`` in the Manhattan frame
-    (axis 0: the run goes along x, a wall at ``y = offset``)."""
-    out = []
-    for s in segments:
-        if len(s.points) < min_points:
-            continue
-        p = to_manhattan(s.points, theta)
-        d = to_manhattan(s.line.direction[None], theta)[0]
-        ax = 0 if abs(d[0]) >= abs(d[1]) else 1
-        out.append((ax, float(np.median(p[:, 1 - ax])), p))
-    return out
 
 
 def _pair_candidates(corners: Sequence[PhotoCorner], min_side: float):
