@@ -303,7 +303,20 @@ class PlanOptions:
             notch in the corners the corner photos show: two of one kind in staircase order
             are the notch's two ends (:func:`griha.geometry.photo_corners.notches_from_corners`;
             needs no rectangle that covers the whole L, unlike ``notches``), with true
-            layouts and the network's alike.
+            layouts and the network's alike. On the development set above (18 floors with
+            ``l_shaped=1``, the layout network's layouts, capture poses) the L rooms' mean
+            area error went from 16.2 / 19.3 / 19.5 % to 12.3 / 14.3 / 13.1 % (classrooms /
+            offices / labs; 17 of 36 L rooms cut, none of the 51 rectangular ones); with true
+            layouts one more office L room was found (3.91 -> 3.22 %).
+        notch_corner_single: ``notch_corners``: also a notch of which one end alone was
+            photographed (a corner on one side of the room that lies ``notch_corner_gap``
+            inside the side the other corners show; the other edge from where the walls are
+            seen to end). Development set: L rooms 12.0 / 15.6 / 19.5 % with pairs only.
+        notch_corner_gap: metres, ``notch_corners``: two corners of one kind must lie at
+            least this far apart on both axes, a single end this far inside. 0.6 (=
+            ``notch_min_side``) and 0.8 cut rectangular rooms of the layout network whose
+            corner photos placed a corner 0.6-0.9 m off (4 of 51 development rooms, one of
+            30 synthetic train captures of offices).
         corner_ray_sd: radians, ``corner_adjust``: standard deviation of a corner edge's
             azimuth (train split: 0.005 and 0.02 no better than 0.01).
         corner_wall_sd: metres, ``corner_adjust``: standard deviation of a wall's offset from
@@ -584,7 +597,7 @@ class PlanOptions:
     notch_max: int = 4
     notch_corners: bool = True
     notch_corner_single: bool = True
-    notch_corner_single_side: float = 1.0
+    notch_corner_gap: float = 1.0
     corner_ray_sd: float = 0.01
     corner_wall_sd: float = 0.05
     wall_photo_offset: Literal["mean", "outer"] = "outer"
@@ -609,9 +622,10 @@ class PlanOptions:
             if v is not None and not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
                 raise ValueError(f"PlanOptions.{name}: expected a number >= 0 or None, "
                                  f"got {v!r}")
-        v = self.notch_min_side
-        if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
-            raise ValueError(f"PlanOptions.notch_min_side: expected metres > 0, got {v!r}")
+        for name in ("notch_min_side", "notch_corner_gap"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
+                raise ValueError(f"PlanOptions.{name}: expected metres > 0, got {v!r}")
         v = self.notch_max
         if not (isinstance(v, int) and not isinstance(v, bool) and 1 <= v <= 4):
             raise ValueError(f"PlanOptions.notch_max: expected 1 to 4 corners, got {v!r}")
@@ -1793,7 +1807,7 @@ def solve_rooms(
                     found = notches_from_corners(
                         fit.polygon, _photo_corners(room_obs, segs, theta), segs, theta,
                         min_side=options.notch_min_side, single=options.notch_corner_single,
-                        single_side=options.notch_corner_single_side)
+                        min_gap=options.notch_corner_gap)
                 if found is not None:
                     notches, rect_m = found
                     rep.polygon = ensure_ccw(notch_plan_polygon(rect_m, notches, theta))

@@ -138,8 +138,11 @@ def photo_corner(
     return None if best is None else best[1]
 
 
-def _pair_candidates(corners: Sequence[PhotoCorner], min_side: float):
-    """``(sign, side, edge, how)`` from two corners of one kind in staircase order."""
+def _pair_candidates(corners: Sequence[PhotoCorner], min_gap: float):
+    """``(sign, side, edge, how)`` from two corners of one kind in staircase order.
+
+    The two lie at least ``min_gap`` metres apart on both axes.
+    """
     for a, b in itertools.combinations(corners, 2):
         if a.kind != b.kind:
             continue
@@ -147,19 +150,19 @@ def _pair_candidates(corners: Sequence[PhotoCorner], min_side: float):
         if (a.point[0] - b.point[0]) * sign[0] < 0:
             a, b = b, a  # a: farther out on x
         gap = (a.point - b.point) * sign
-        if gap[0] < min_side or -gap[1] < min_side:
+        if gap[0] < min_gap or -gap[1] < min_gap:
             continue  # not a staircase: the same corner twice, or a corner of another room
         yield (sign, np.array([a.point[0], b.point[1]]), np.array([b.point[0], a.point[1]]),
                "corners")
 
 
 def _single_candidates(corners: Sequence[PhotoCorner], runs, min_side: float, snap: float,
-                       tol: float, single_side: float):
+                       tol: float, min_gap: float):
     """``(sign, side, edge, how)`` from one corner that is one end of a notch.
 
     A corner ``A`` of the kind ``(sx, sy)`` (the only one of its kind) that lies where the
     corners of the kind ``(sx, -sy)`` put the room's side on one axis (within ``snap``) but
-    at least ``single_side`` short of where the corners of the kind ``(-sx, sy)`` put it on
+    at least ``min_gap`` short of where the corners of the kind ``(-sx, sy)`` put it on
     the other is a notch's end: its wall on that axis is the notch's edge. The notch's other edge
     is an inner wall seen between where the room's side wall is seen to end and where the
     notch's first edge is seen to begin, or the middle of that range.
@@ -180,7 +183,7 @@ def _single_candidates(corners: Sequence[PhotoCorner], runs, min_side: float, sn
             if min(abs(p[e] - a.point[e]) for p in same) > snap:
                 continue
             side_o = max((p[o] for p in across), key=lambda v: v * sign[o])
-            if (side_o - a.point[o]) * sign[o] < single_side:
+            if (side_o - a.point[o]) * sign[o] < min_gap:
                 continue
             # the unknown edge on axis e: beyond where the side wall (at side_o) is seen to
             # run, short of where A's inner wall (at A[o]) is seen to begin
@@ -218,12 +221,12 @@ def notches_from_corners(
     max_inside: float = 0.03,
     max_notches: int = 1,
     single: bool = True,
-    single_side: float = 1.0,
+    min_gap: float = 1.0,
 ) -> tuple[list[Notch], NDArray[np.float64]] | None:
     """The corners cut out of a room, from the corners its photos show.
 
     Two corners of the kind ``(sx, sy)``, ``A`` farther out on x and ``B`` farther out on
-    y, both by at least ``min_side``, are the two ends of a notch at the room's ``(sx, sy)``
+    y, both by at least ``min_gap``, are the two ends of a notch at the room's ``(sx, sy)``
     corner: the room reaches ``A.x`` on x and ``B.y`` on y, and the notch's edges are at
     ``x = B.x`` and ``y = A.y``. With ``single``, one end alone also gives a notch (see
     :func:`_single_candidates`). Where a side of the fitted rectangle lies within ``snap``
@@ -243,10 +246,11 @@ def notches_from_corners(
             before counting what lies in it (pose and boundary noise).
         max_inside: the largest share of the boundary points that may lie in the notch.
         max_notches: the most corners cut.
-        single: also notches of which only one end was photographed ...
-        single_side: ... when that end lies at least this far (metres) inside the room's
-            side that the other corners show (a corner photo whose boundary stops at
-            furniture places its corner up to half a metre in).
+        single: also notches of which only one end was photographed.
+        min_gap: metres; two corners of one kind lie at least this far apart on both axes,
+            a single end at least this far inside the room's side that the other corners
+            show (a corner photo whose boundary stops at furniture places its corner up to
+            half a metre or more off).
 
     Returns:
         ``(notches, rect_m)`` as :func:`griha.geometry.notch.find_notches` returns them
@@ -267,10 +271,10 @@ def notches_from_corners(
     pts = [to_manhattan(s.points, theta) for s in segments if len(s.points)]
     all_pts = np.concatenate(pts) if pts else np.zeros((0, 2))
     cams = np.array([c.camera for c in corners]).reshape(-1, 2)
-    cands = list(_pair_candidates(corners, min_side))
+    cands = list(_pair_candidates(corners, max(min_gap, min_side)))
     if single:
         cands += list(_single_candidates(corners, runs, min_side, snap, tolerance,
-                                         max(single_side, min_side)))
+                                         max(min_gap, min_side)))
     found: list[tuple[tuple, Notch, float, float]] = []
     for sign, side, edge, how in cands:
         side, edge = side.astype(np.float64).copy(), edge.astype(np.float64).copy()

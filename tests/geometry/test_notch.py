@@ -154,10 +154,13 @@ def test_notch_options_are_checked():
         PlanOptions(notch_widen=1.5).resolved("floorplane", "oracle")
     with pytest.raises(ValueError, match="notch_max"):
         PlanOptions(notch_max=0).resolved("floorplane", "oracle")
+    with pytest.raises(ValueError, match="notch_corner_gap"):
+        PlanOptions(notch_corner_gap=-1.0).resolved("floorplane", "model")
     opts = PlanOptions().resolved("floorplane", "oracle")
     assert opts.notches is True and opts.notch_widen == 1 and opts.notch_max == 4
     opts = PlanOptions().resolved("floorplane", "model")
     assert opts.notches is False and opts.notch_widen == 0
+    assert opts.notch_corners is True and opts.notch_corner_gap == 1.0
 
 
 def _t_room():
