@@ -301,8 +301,11 @@ def render_all(results_dir: str | Path, commit: str) -> str:
                      "inputs=oracle,model l_shaped=0.5,1.0 cache_dir=data/generated/lshaped` "
                      "(the same benchmark seeds, each room L-shaped with probability P where "
                      "it is large enough; four corner photos per room as in the paper; the "
-                     "rectangle rows add `+options.notches=false`, the model rows with "
-                     "notches `inputs=model +options.notches=true`), then "
+                     "rectangle rows add `+options.notches=false +options.notch_corners=false`, "
+                     "the model rows with the inner-wall search `inputs=model "
+                     "+options.notches=true`; the defaults find notches from the corner "
+                     "photos' corners where the inner-wall search, on for true layouts only, "
+                     "finds none), then "
                      "`python eval/tables.py stage=render`.\n")
         parts.append(tl)
 

@@ -79,9 +79,10 @@ def test_l_shaped_floors_are_their_own_setting_and_table(tmp_path):
     assert out["area_mape"] < rect["area_mape"] - 3.0
     assert out["l_rooms"] == rect["l_rooms"] >= 2  # (how many: the shapes the world draws from)
     assert out["l_room_area_mape"] < rect["l_room_area_mape"] - 3.0
-    # Without the inner-wall search, the corner photos' corners alone find one of the two.
-    corners = run_plan_setting(PlanSetting(**{**lsh.__dict__, "options": {"notches": False}}),
-                               tmp_path / "cache", progress=False)
+    # Without the inner-wall search, the corner photos' corners alone find one of the two
+    # (its ends are 0.6-1.0 m apart, below the default gap that guards learned layouts).
+    corners = run_plan_setting(PlanSetting(**{**lsh.__dict__, "options": {
+        "notches": False, "notch_corner_gap": 0.6}}), tmp_path / "cache", progress=False)
     assert corners["l_room_area_mape"] < rect["l_room_area_mape"] - 3.0
     results = tmp_path / "results"
     shutil.copytree(FIXTURES, results)
