@@ -1817,7 +1817,9 @@ def solve_rooms(
                             f"room {room!r}: its {notch.corner_name} corner (building "
                             f"axes) cut away, {w:.2f} x {d:.2f} m; "
                             + {"xy": "both inner walls seen",
-                               "corners": "both its ends photographed as corners"}.get(
+                               "corners": "both its ends photographed as corners",
+                               "corner": "one end photographed as a corner, the other edge "
+                                         "estimated"}.get(
                                    notch.seen, "one inner wall seen, the other edge estimated"))
                 rep.segments = segs
                 rep.warnings.extend(fit.warnings)

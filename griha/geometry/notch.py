@@ -50,8 +50,8 @@ class Notch:
         x: the notch's edge parallel to the y axis (a wall at ``x``).
         y: the notch's edge parallel to the x axis (a wall at ``y``).
         seen: which of the two edges an inner wall supports: ``"x"``, ``"y"`` or ``"xy"``;
-            ``"corners"``: both ends of the notch were photographed as room corners
-            (:func:`griha.geometry.photo_corners.notches_from_corners`).
+            ``"corners"``: both ends of the notch were photographed as room corners,
+            ``"corner"``: one end (:func:`griha.geometry.photo_corners.notches_from_corners`).
         support: boundary points within ``tolerance`` of the notch's two edges.
     """
 

@@ -206,7 +206,7 @@ def _single_candidates(corners: Sequence[PhotoCorner], runs, min_side: float, sn
             side, edge = np.zeros(2), np.zeros(2)
             side[e], side[o] = a.point[e], side_o
             edge[e], edge[o] = edge_e, a.point[o]
-            yield sign, side, edge, "x" if o == 0 else "y"
+            yield sign, side, edge, "corner"
 
 
 def notches_from_corners(

@@ -109,7 +109,7 @@ def test_one_notch_end_takes_the_other_edge_from_what_the_photos_allow():
     rect = np.array([[0.0, 0.0], [5.0, 0.0], [5.0, 4.0], [0.0, 4.0]])
     assert notches_from_corners(rect, corners, segs, 0.0, single=False) is None
     (notch,), rect_m = notches_from_corners(rect, corners, segs, 0.0)
-    assert notch.corner == (1, 1) and notch.seen == "y" and notch.y == pytest.approx(2.5)
+    assert notch.corner == (1, 1) and notch.seen == "corner" and notch.y == pytest.approx(2.5)
     # the top wall is seen up to x = 1.6, the notch's wall y = 2.5 from x = 3.4: the middle
     assert notch.x == pytest.approx(2.5) and rect_m == pytest.approx([0.0, 0.0, 5.0, 4.0])
     # an inner wall seen in that range is the edge
