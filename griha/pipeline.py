@@ -313,10 +313,10 @@ class PlanOptions:
             inside the side the other corners show; the other edge from where the walls are
             seen to end). Development set: L rooms 12.0 / 15.6 / 19.5 % with pairs only.
         notch_corner_gap: metres, ``notch_corners``: two corners of one kind must lie at
-            least this far apart on both axes, a single end this far inside. 0.6 (=
-            ``notch_min_side``) and 0.8 cut rectangular rooms of the layout network whose
-            corner photos placed a corner 0.6-0.9 m off (4 of 51 development rooms, one of
-            30 synthetic train captures of offices).
+            least this far apart on both axes, a single end this far inside. With 0.6 (=
+            ``notch_min_side``) the layout network's corners cut 5 of the 51 rectangular
+            development rooms (a corner photo's corner 0.6-0.9 m off), with 0.8 one, and
+            one office of the synthetic train split (a pair 0.8 x 0.9 m apart).
         corner_ray_sd: radians, ``corner_adjust``: standard deviation of a corner edge's
             azimuth (train split: 0.005 and 0.02 no better than 0.01).
         corner_wall_sd: metres, ``corner_adjust``: standard deviation of a wall's offset from
