@@ -157,13 +157,14 @@ def _pair_candidates(corners: Sequence[PhotoCorner], min_gap: float):
 
 
 def _single_candidates(corners: Sequence[PhotoCorner], runs, min_side: float, snap: float,
-                       tol: float, min_gap: float):
+                       tol: float, min_gap: float, fit=None):
     """``(sign, side, edge, how)`` from one corner that is one end of a notch.
 
     A corner ``A`` of the kind ``(sx, sy)`` (the only one of its kind) that lies where the
     corners of the kind ``(sx, -sy)`` put the room's side on one axis (within ``snap``) but
     at least ``min_gap`` short of where the corners of the kind ``(-sx, sy)`` put it on
-    the other is a notch's end: its wall on that axis is the notch's edge. The notch's other edge
+    the other (where no corner shows a side: the fitted rectangle ``fit``'s, ``(lo, hi)``)
+    is a notch's end: its wall on that axis is the notch's edge. The notch's other edge
     is an inner wall seen between where the room's side wall is seen to end and where the
     notch's first edge is seen to begin, or the middle of that range.
     """
@@ -174,15 +175,19 @@ def _single_candidates(corners: Sequence[PhotoCorner], runs, min_side: float, sn
         sign = np.array(a.kind, dtype=np.float64)
         for e in (0, 1):  # e: the axis on which A agrees with the room's side
             o = 1 - e
-            same = [c.point for c in corners
+            same = [c.point[e] for c in corners
                     if c.kind[e] == a.kind[e] and c.kind[o] != a.kind[o]]
-            across = [c.point for c in corners
+            across = [c.point[o] for c in corners
                       if c.kind[o] == a.kind[o] and c.kind[e] != a.kind[e]]
+            if fit is not None:  # the fitted rectangle's sides where no corner shows them
+                lo0, hi0 = fit
+                same = same or [float(hi0[e] if sign[e] > 0 else lo0[e])]
+                across = across or [float(hi0[o] if sign[o] > 0 else lo0[o])]
             if not same or not across:
                 continue
-            if min(abs(p[e] - a.point[e]) for p in same) > snap:
+            if min(abs(v - a.point[e]) for v in same) > snap:
                 continue
-            side_o = max((p[o] for p in across), key=lambda v: v * sign[o])
+            side_o = max(across, key=lambda v: v * sign[o])
             if (side_o - a.point[o]) * sign[o] < min_gap:
                 continue
             # the unknown edge on axis e: beyond where the side wall (at side_o) is seen to
@@ -274,7 +279,7 @@ def notches_from_corners(
     cands = list(_pair_candidates(corners, max(min_gap, min_side)))
     if single:
         cands += list(_single_candidates(corners, runs, min_side, snap, tolerance,
-                                         max(min_gap, min_side)))
+                                         max(min_gap, min_side), (lo0, hi0)))
     found: list[tuple[tuple, Notch, float, float]] = []
     for sign, side, edge, how in cands:
         side, edge = side.astype(np.float64).copy(), edge.astype(np.float64).copy()

@@ -118,6 +118,16 @@ def test_one_notch_end_takes_the_other_edge_from_what_the_photos_allow():
     assert notch.x == pytest.approx(3.0)
 
 
+def test_a_side_no_corner_shows_is_the_fitted_rectangles():
+    segs, corners = _room(["bl", "tr_low", "tl"])  # no bottom-right corner photo
+    full = np.array([[0.0, 0.0], [5.0, 0.0], [5.0, 4.0], [0.0, 4.0]])
+    (notch,), rect_m = notches_from_corners(full, corners, segs, 0.0)
+    assert notch.corner == (1, 1) and notch.y == pytest.approx(2.5)
+    # a rectangle fitted to the other arm does not confirm the right side: no notch
+    arm = np.array([[0.0, 0.0], [3.0, 0.0], [3.0, 4.0], [0.0, 4.0]])
+    assert notches_from_corners(arm, corners, segs, 0.0) is None
+
+
 def test_a_rectangle_or_one_corner_twice_gives_no_notch():
     cam = np.array([2.5, 2.0])
     rect = np.array([[0.0, 0.0], [5.0, 0.0], [5.0, 4.0], [0.0, 4.0]])
