@@ -305,8 +305,8 @@ class PlanOptions:
             needs no rectangle that covers the whole L, unlike ``notches``), with true
             layouts and the network's alike. On the development set above (18 floors with
             ``l_shaped=1``, the layout network's layouts, capture poses) the L rooms' mean
-            area error went from 16.2 / 19.3 / 19.5 % to 12.3 / 14.3 / 13.1 % (classrooms /
-            offices / labs; 17 of 36 L rooms cut, none of the 51 rectangular ones); with true
+            area error went from 16.2 / 19.3 / 19.5 % to 12.3 / 12.6 / 13.1 % (classrooms /
+            offices / labs; 19 of 36 L rooms cut, none of the 51 rectangular ones); with true
             layouts one more office L room was found (3.91 -> 3.22 %).
         notch_corner_single: ``notch_corners``: also a notch of which one end alone was
             photographed (a corner on one side of the room that lies ``notch_corner_gap``
