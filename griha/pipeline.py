@@ -1641,8 +1641,8 @@ def _photo_corners(room_obs: list[FrameObservation], segs: list[WallSegment], th
         own = [s for s in segs if s.frame == o.frame.id]
         if len(own) < 2:
             continue
-        f = quat_to_matrix(o.frame.pose.q) @ np.array([0.0, 0.0, -1.0])  # ARCore: -Z ahead
-        fwd = rotation_2d(-o.yaw_correction) @ np.array([f[0], -f[2]])
+        ahead = quat_to_matrix(o.frame.pose.q) @ np.array([0.0, 0.0, -1.0])  # ARCore: -Z
+        fwd = rotation_2d(-o.yaw_correction) @ world_to_plan(ahead)
         c = photo_corner(own, own[0].camera, fwd, theta)
         if c is not None:
             out.append(c)
