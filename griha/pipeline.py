@@ -365,6 +365,25 @@ class PlanOptions:
         layout_floor_huber_low: the layout predictor's ``floor_huber_low`` (the floor lines'
             Huber threshold in pixels for columns below the line); None: the predictor's
             default.
+        floor_depth_sigma: floor-plane with the floor calibration: metres, the error assumed
+            of a room's floor offset measured from the depth maps (the median over its photos
+            of the camera height minus the height the depth of its floor pixels shows,
+            :func:`~griha.geometry.projection.camera_height_from_depth`; stage 1 then runs the
+            depth network). Each room's offset becomes the inverse-variance mean of the
+            calibration's (with the standard error it reports) and the depth maps'
+            (:func:`_blend_depth_heights`). The two err independently, and the calibration's
+            reported error follows its real one where its wall evidence is weak: on 10
+            held-out benchmark-like floors per preset with the layout network, the rooms'
+            vertical drift was left wrong by 3.3 / 3.3 / 6.6 cm rms by the calibration
+            (classrooms / offices / labs), by 6.9 / 11.1 / 8.1 cm by the depth network's
+            heights (``/tmp`` one-off over ``make_plan``). Area MAPE with 0 / 0.05 / 0.08 /
+            0.12 (``python eval/model_plans.py ... --variant s0:floor_depth_sigma=0 ...``):
+            held-out floors 4.13 / 3.93 / 3.88 / 3.98, 5.02 / 7.00 / 5.68 / 5.03, 9.12 / 7.89
+            / 7.74 / 7.55 %; the selection set (train and val, 35 captures per preset) 4.10 /
+            4.32 / 4.21 / 4.13, 3.77 / 4.28 / 3.81 / 3.68, 5.17 / 4.58 / 4.92 / 5.03 %
+            (``results/model_plans_floor_depth_*.md``); a fixed 0.4 : 0.6 blend instead took
+            offices to 7.80 / 5.64 %. 0: off. None: 0.12 for learned layouts, 0 for true ones
+            (whose calibration is better than the depth network's heights).
         upright: turn photos stored sideways or upside down (by their pose's gravity; a phone
             held in portrait whose app stores the sensor's landscape image and pose) upright
             before the networks and the boundary extraction see them (see
@@ -568,6 +587,7 @@ class PlanOptions:
     floor_start_prior: float | None = None
     floor_tilt: bool | None = None
     floor_tilt_correct: bool = True
+    floor_depth_sigma: float | None = None
     yaw_correction: Literal["photo", "room", "none"] = "room"
     register_doors: bool = True
     resplit_walls: bool | None = None
@@ -633,6 +653,10 @@ class PlanOptions:
         if v is not None and not (isinstance(v, int) and not isinstance(v, bool) and v >= 0):
             raise ValueError("PlanOptions.notch_widen: expected a whole number of photos >= 0 "
                              f"or None, got {v!r}")
+        v = self.floor_depth_sigma
+        if v is not None and not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
+            raise ValueError("PlanOptions.floor_depth_sigma: expected metres >= 0 or None, "
+                             f"got {v!r}")
         v = self.ceiling_depth_tolerance
         if not (isinstance(v, (int, float)) and 0 < v < 1):
             raise ValueError("PlanOptions.ceiling_depth_tolerance: expected a number in (0, 1), "
@@ -667,6 +691,8 @@ class PlanOptions:
             notches=(layout != "model") if self.notches is None else self.notches,
             notch_widen=(0 if layout == "model" else 1) if self.notch_widen is None
             else self.notch_widen,
+            floor_depth_sigma=(0.12 if layout == "model" else 0.0)
+            if self.floor_depth_sigma is None else float(self.floor_depth_sigma),
         )
 
 
@@ -767,6 +793,9 @@ class FrameObservation:
             pairs).
         corner_rays: floor-plane: (2,) unit plan directions from the camera to the vertical
             corner edges where two walls of its layout meet.
+        depth_height: floor-plane with ``floor_depth_sigma``: the camera's height above the
+            floor from the depth of its floor pixels (metres; None: no depth or too few floor
+            pixels).
         warnings: problems with this photo.
     """
 
@@ -782,6 +811,7 @@ class FrameObservation:
     ceiling_only: int = 0
     ceiling_measured: tuple[float, float, float] | None = None
     corner_rays: list[NDArray[np.float64]] = field(default_factory=list)
+    depth_height: float | None = None
     warnings: list[str] = field(default_factory=list)
 
     @property
@@ -901,11 +931,14 @@ def needs_depth(method: str, floor_y: float | None, floor: str = "capture") -> b
 
 
 def _checks_depth(method: str, opts: PlanOptions) -> bool:
-    """Whether stage 1 reads depth for :attr:`PlanOptions.ceiling_depth_check`.
+    """Whether stage 1 reads depth for :attr:`PlanOptions.ceiling_depth_check` or
+    :attr:`PlanOptions.floor_depth_sigma`.
 
     The check serves the floor-plane method's ceiling height, measured only with
     ``ceiling_rescue`` (or a ceiling fill) or ``ceiling_level`` with the floor calibration.
     """
+    if method == "floorplane" and opts.floor == "calibrate" and opts.floor_depth_sigma:
+        return True
     return bool(method == "floorplane" and opts.ceiling_depth_check
                 and (opts.ceiling_rescue or opts.ceiling_fill not in (None, "off")
                      or (opts.ceiling_level and opts.floor == "calibrate")))
@@ -1075,7 +1108,8 @@ def load_inputs(
                 if for_floor:
                     raise
                 predictor = None
-                notes.append(f"ceiling depth check skipped: {exc}")
+                notes.append(f"depth checks (ceiling depth check, floor heights from depth) "
+                             f"skipped: {exc}")
             if predictor is not None:
                 preds = predictor.predict(image_batch(depth_frames), focal=[
                     f.intrinsics.fx / f.intrinsics.width for f in depth_frames])
@@ -1222,6 +1256,9 @@ def observe_frames(
                 if seg is not None:
                     o.segments.append(seg)
             o.points = np.concatenate(parts) if parts else np.zeros((0, 2))
+            if options.floor_depth_sigma and f.id in inputs.depths:
+                o.depth_height = _camera_heights(capture, {f.id: lab},
+                                                 {f.id: inputs.depths[f.id]}).get(f.id)
             # the corner rays serve the walls of re-split (learned) layouts, and with true
             # layouts only a side that no photo shows the foot of (solve_rooms)
             for uv in (_from_layout(inputs, f.id, "wall_wall", wall_wall_edges).values()
@@ -1667,6 +1704,40 @@ def _room_segments(
     return segs
 
 
+def _blend_depth_heights(
+    capture: Capture, obs: dict[str, FrameObservation], heights: dict[str, float],
+    offsets: dict[str, float], cals: dict[str, FloorCalibration], sigma: float,
+) -> None:
+    """Each room's floor offset: the inverse-variance mean of the calibration's and the depth's.
+
+    Per room, the depth maps' offset is the median over its photos of ``heights[fid] -
+    depth_height`` (the floor raised by as much as the camera is lower above it than the
+    depth of its floor shows), with error ``sigma`` (metres); the calibration's is the mean of
+    its photos' ``offsets`` (0 where it gave none), with its reported standard error. Every
+    photo of the room is shifted by the same amount, so the calibration's trend within the
+    room is kept. ``offsets`` (frame id -> metres) and ``cals`` (their ``offset``) are updated
+    in place; rooms without a photo whose depth shows its floor, or whose calibration reports
+    no finite standard error, are left alone. A room whose calibration reports error ``s``
+    moves ``s**2 / (s**2 + sigma**2)`` of the way to the depth's offset.
+    """
+    for room in capture.rooms:
+        cal = cals.get(room)
+        if cal is None or not np.isfinite(cal.std):
+            continue
+        fids = [f.id for f in capture.frames_of(room) if f.id in obs and f.id in heights]
+        depth = [heights[fid] - obs[fid].depth_height for fid in fids
+                 if obs[fid].depth_height is not None]
+        if not depth:
+            continue
+        calibrated = [offsets[fid] for fid in fids if fid in offsets]
+        own = float(np.mean(calibrated)) if calibrated else 0.0
+        weight = cal.std**2 / (cal.std**2 + sigma**2)
+        shift = weight * (float(np.median(depth)) - own)
+        for fid in fids:
+            offsets[fid] = offsets.get(fid, 0.0) + shift
+        cals[room] = replace(cal, offset=cal.offset + shift, applied=True)
+
+
 def _guard_refined_rooms(capture: Capture, before: list[RoomReport], after: list[RoomReport],
                          margin: float) -> list[RoomReport]:
     """``after``, with a room that lost its own cameras taken back from ``before``.
@@ -1752,6 +1823,9 @@ def solve_rooms(
                     "max_offset": 2 * floor_prior} if floor_prior is not None else
                    {"prior_offset": options.floor_start_prior}),
             )
+            if options.floor_depth_sigma:
+                _blend_depth_heights(capture, obs, heights, offsets, floor_cals,
+                                     options.floor_depth_sigma)
             for r, sg in with_segs.items():
                 errs = floor_cals[r].photo_errors if r in floor_cals else None
                 if errs and options.floor_tilt_correct:

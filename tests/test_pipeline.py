@@ -406,7 +406,8 @@ def test_depth_check_without_a_depth_model_is_skipped_with_a_warning(square, mon
                     options=PlanOptions(ceiling_depth_check=True, ceiling_rescue=True,
                                         resplit_walls=True))
     assert res.inputs.sources["depth"] == "unused"
-    assert any("ceiling depth check skipped" in w for w in res.warnings)
+    assert any("depth checks (ceiling depth check, floor heights from depth) skipped" in w
+               for w in res.warnings)
     assert len(res.plan.rooms) == 1
 
 
@@ -677,3 +678,41 @@ def test_refine_guard_keeps_a_room_that_would_lose_its_cameras(tmp_path):
     # a first pass that already failed the test is no better: the refinement stands
     bad = pipeline.RoomReport("room", np.array([[0, 0], [1, 0], [1, 3], [0, 3]], float), [])
     assert pipeline._guard_refined_rooms(capture, [bad], [cut], 0.1)[0] is cut
+
+
+def test_floor_heights_from_depth_correct_a_wrong_floor(tmp_path):
+    """The capture's floor_y 12 cm too high (as after vertical drift): every camera seems
+    12 cm lower above the floor and the room shrinks by (1.38 / 1.5)^2, which one room's
+    photos alone cannot tell; the depth files show the true heights, and with
+    ``floor_depth_sigma`` the room's floor offset is the inverse-variance mean of the
+    calibration's and the depth's."""
+    root = write_fixture_capture(tmp_path / "cap", square_room(), **SMALL)
+    meta = json.loads((root / "capture.json").read_text())
+    meta["floor_y"] = -1.38  # the cameras are 1.5 m above the true floor
+    (root / "capture.json").write_text(json.dumps(meta))
+    capture = read_capture(root)
+
+    def run(sigma):
+        return make_plan(capture, depth="oracle", options=PlanOptions(floor_depth_sigma=sigma))
+
+    off = run(0.0)
+    assert off.inputs.sources["depth"] == "unused"
+    assert off.plan.room("room").area < 10.2  # measured: 9.72 m²; the calibration keeps floor_y
+    cal = off.rooms[0].floor
+    assert cal.offset == 0.0 and np.isfinite(cal.std)
+    tight = run(1e-4)  # the depth trusted: the room's offset is the depth's
+    assert tight.inputs.sources["depth"] == "oracle"
+    heights = [o.depth_height for o in tight.observations.values()
+               if o.depth_height is not None]
+    assert heights and np.allclose(heights, 1.5, atol=0.01)
+    assert tight.rooms[0].floor.offset == pytest.approx(-0.12, abs=0.01)
+    assert tight.plan.room("room").area == pytest.approx(12.0, rel=0.01)  # measured: 12.00
+    # as uncertain as the calibration: half-way
+    half = run(cal.std)
+    assert half.rooms[0].floor.offset == pytest.approx(0.5 * tight.rooms[0].floor.offset,
+                                                       abs=0.002)
+    assert PlanOptions().resolved("floorplane", "model").floor_depth_sigma == 0.12
+    assert PlanOptions().resolved("floorplane", "oracle").floor_depth_sigma == 0.0
+    for bad in (-0.1, float("nan"), "0.4"):
+        with pytest.raises(ValueError, match="PlanOptions.floor_depth_sigma"):
+            PlanOptions(floor_depth_sigma=bad).resolved("floorplane", "model")

@@ -75,6 +75,11 @@ def configure(parser: argparse.ArgumentParser) -> None:
                    help="floorplane: floor/ceiling pairs whose wall foot the depth map shows "
                         "on furniture do not measure the ceiling height (reads --depth; "
                         "default: off)")
+    g.add_argument("--floor-depth-sigma", type=float, default=None, metavar="METRES",
+                   help="floorplane with --floor calibrate: each room's floor offset is also "
+                        "measured from the depth of its photos' floor pixels (reads --depth), "
+                        "trusted to this many metres against the calibration's own error; 0: "
+                        "off (default: 0.12 for model layouts, off for oracle layouts)")
     g.add_argument("--notches", action=argparse.BooleanOptionalAction, default=None,
                    help="floorplane: a room whose photos show an inner wall and an empty "
                         "corner is L-shaped, its rectangle with that corner cut away "
@@ -314,6 +319,7 @@ def _options(args: argparse.Namespace):
                        ceiling_rescue=args.ceiling_rescue, ceiling_refine=args.ceiling_refine,
                        ceiling_depth_check=args.ceiling_depth_check, upright=args.upright,
                        notches=args.notches, notch_corners=args.corner_notches,
+                       floor_depth_sigma=args.floor_depth_sigma,
                        **({} if args.layout_post else {"layout_type_fit": 0.0,
                                                        "layout_floor_anchor": 0.0,
                                                        "layout_ceiling_anchor": 0.0}))
