@@ -931,10 +931,10 @@ def needs_depth(method: str, floor_y: float | None, floor: str = "capture") -> b
 
 
 def _checks_depth(method: str, opts: PlanOptions) -> bool:
-    """Whether stage 1 reads depth for :attr:`PlanOptions.ceiling_depth_check` or
-    :attr:`PlanOptions.floor_depth_sigma`.
+    """Whether stage 1 reads depth for the depth checks of the floor-plane method.
 
-    The check serves the floor-plane method's ceiling height, measured only with
+    :attr:`PlanOptions.floor_depth_sigma` serves the floor calibration;
+    :attr:`PlanOptions.ceiling_depth_check` the ceiling height, measured only with
     ``ceiling_rescue`` (or a ceiling fill) or ``ceiling_level`` with the floor calibration.
     """
     if method == "floorplane" and opts.floor == "calibrate" and opts.floor_depth_sigma:
