@@ -59,6 +59,7 @@ from griha.geometry.doors import (
 from griha.geometry.floorcal import (
     FloorCalibration,
     calibrate_floors,
+    offset_trend,
     correct_photo_errors,
     scale_segments,
 )
@@ -369,20 +370,24 @@ class PlanOptions:
             of a room's floor offset measured from the depth maps (the median over its photos
             of the camera height minus the height the depth of its floor pixels shows,
             :func:`~griha.geometry.projection.camera_height_from_depth`; stage 1 then runs the
-            depth network). Each room's offset becomes the inverse-variance mean of the
-            calibration's (with the standard error it reports) and the depth maps'
-            (:func:`_blend_depth_heights`). The two err independently, and the calibration's
-            reported error follows its real one where its wall evidence is weak: on 10
-            held-out benchmark-like floors per preset with the layout network, the rooms'
-            vertical drift was left wrong by 3.3 / 3.3 / 6.6 cm rms by the calibration
-            (classrooms / offices / labs), by 6.9 / 11.1 / 8.1 cm by the depth network's
-            heights (``/tmp`` one-off over ``make_plan``). Area MAPE with 0 / 0.05 / 0.08 /
-            0.12 (``python eval/model_plans.py ... --variant s0:floor_depth_sigma=0 ...``):
-            held-out floors 4.13 / 3.93 / 3.88 / 3.98, 5.02 / 7.00 / 5.68 / 5.03, 9.12 / 7.89
-            / 7.74 / 7.55 %; the selection set (train and val, 35 captures per preset) 4.10 /
-            4.32 / 4.21 / 4.13, 3.77 / 4.28 / 3.81 / 3.68, 5.17 / 4.58 / 4.92 / 5.03 %
-            (``results/model_plans_floor_depth_*.md``); a fixed 0.4 : 0.6 blend instead took
-            offices to 7.80 / 5.64 %. 0: off. None: 0.12 for learned layouts, 0 for true ones
+            depth network). The rooms' measurements are smoothed into the capture's drift
+            trend along the path (:func:`~griha.geometry.floorcal.offset_trend`), and each
+            room's offset becomes the inverse-variance mean of the calibration's (with the
+            standard error it reports) and the trend's (:func:`_blend_depth_heights`). The two
+            err independently, and the calibration's reported error follows its real one where
+            its wall evidence is weak: on 10 held-out benchmark-like floors per preset with the
+            layout network, the calibration left the rooms' vertical drift wrong by 3.3 / 3.3
+            / 6.6 cm rms (classrooms / offices / labs), the depth network's heights per room by
+            6.9 / 11.1 / 8.1 cm, and the trend blended as here by 2.9 / 2.5 / 2.5 cm (``/tmp``
+            one-offs over ``make_plan``). Area MAPE with 0 / 0.08 / 0.12 / 0.2 (``python
+            eval/model_plans.py ... --variant s0:floor_depth_sigma=0 ...``,
+            ``results/model_plans_floor_depth_trend_*.md``): held-out floors 4.13 / 3.91 /
+            3.87 / 3.89, 5.02 / 5.96 / 5.26 / 4.79, 9.12 / 7.76 / 7.47 / 7.41 %; the selection
+            set (train and val, 35 captures per preset) 4.10 / 3.95 / 3.87 / 3.90, 3.77 /
+            4.11 / 3.85 / 3.74, 5.17 / 4.74 / 4.90 / 5.00 %. Blending each room with its own
+            depth measurement instead of the trend gained less (0.12: held-out 3.98 / 5.03 /
+            7.55 %, ``results/model_plans_floor_depth_*.md``), a fixed 0.4 : 0.6 blend lost in
+            offices (5.02 -> 7.80 %). 0: off. None: 0.2 for learned layouts, 0 for true ones
             (whose calibration is better than the depth network's heights).
         upright: turn photos stored sideways or upside down (by their pose's gravity; a phone
             held in portrait whose app stores the sensor's landscape image and pose) upright
@@ -691,7 +696,7 @@ class PlanOptions:
             notches=(layout != "model") if self.notches is None else self.notches,
             notch_widen=(0 if layout == "model" else 1) if self.notch_widen is None
             else self.notch_widen,
-            floor_depth_sigma=(0.12 if layout == "model" else 0.0)
+            floor_depth_sigma=(0.2 if layout == "model" else 0.0)
             if self.floor_depth_sigma is None else float(self.floor_depth_sigma),
         )
 
@@ -1706,34 +1711,49 @@ def _room_segments(
 
 def _blend_depth_heights(
     capture: Capture, obs: dict[str, FrameObservation], heights: dict[str, float],
-    offsets: dict[str, float], cals: dict[str, FloorCalibration], sigma: float,
+    offsets: dict[str, float], cals: dict[str, FloorCalibration], options: PlanOptions,
 ) -> None:
     """Each room's floor offset: the inverse-variance mean of the calibration's and the depth's.
 
-    Per room, the depth maps' offset is the median over its photos of ``heights[fid] -
-    depth_height`` (the floor raised by as much as the camera is lower above it than the
-    depth of its floor shows), with error ``sigma`` (metres); the calibration's is the mean of
-    its photos' ``offsets`` (0 where it gave none), with its reported standard error. Every
-    photo of the room is shifted by the same amount, so the calibration's trend within the
-    room is kept. ``offsets`` (frame id -> metres) and ``cals`` (their ``offset``) are updated
-    in place; rooms without a photo whose depth shows its floor, or whose calibration reports
-    no finite standard error, are left alone. A room whose calibration reports error ``s``
-    moves ``s**2 / (s**2 + sigma**2)`` of the way to the depth's offset.
+    Per room, the depth maps measure its offset as the median over its photos of
+    ``heights[fid] - depth_height`` (the floor raised by as much as the camera is lower above
+    it than the depth of its floor shows), with error ``options.floor_depth_sigma`` (metres);
+    these measurements are smoothed into the capture's drift trend along the path walked
+    (:func:`~griha.geometry.floorcal.offset_trend`, with the calibration's priors
+    ``floor_start_prior`` and ``floor_rate_prior``), which averages over the rooms. The
+    calibration's offset is the mean of the room's photos' ``offsets`` (0 where it gave
+    none), with its reported standard error ``s``; the room moves ``s**2 / (s**2 + t**2)``
+    of the way to the trend's value there (``t`` its standard error). Every photo of the room
+    is shifted by the same amount, so the calibration's trend within the room is kept.
+    ``offsets`` (frame id -> metres) and ``cals`` (their ``offset``) are updated in place;
+    rooms whose calibration reports no finite standard error are left alone, and so is a
+    capture in which no photo's depth shows its floor.
     """
-    for room in capture.rooms:
-        cal = cals.get(room)
-        if cal is None or not np.isfinite(cal.std):
-            continue
-        fids = [f.id for f in capture.frames_of(room) if f.id in obs and f.id in heights]
-        depth = [heights[fid] - obs[fid].depth_height for fid in fids
+    path = path_lengths(capture)
+    fids = {room: [f.id for f in capture.frames_of(room) if f.id in obs and f.id in heights]
+            for room in capture.rooms}
+    measured, at = [], []
+    for room, ids in fids.items():
+        depth = [heights[fid] - obs[fid].depth_height for fid in ids
                  if obs[fid].depth_height is not None]
-        if not depth:
+        if depth:
+            measured.append(float(np.median(depth)))
+            at.append(float(np.mean([path[fid] for fid in ids])))
+    if not measured:
+        return
+    theta, cov = offset_trend(measured, at, options.floor_depth_sigma,
+                              prior_offset=options.floor_start_prior or 0.03,
+                              prior_rate=options.floor_rate_prior or 0.003)
+    for room, ids in fids.items():
+        cal = cals.get(room)
+        if cal is None or not np.isfinite(cal.std) or not ids:
             continue
-        calibrated = [offsets[fid] for fid in fids if fid in offsets]
+        x = np.array([1.0, float(np.mean([path[fid] for fid in ids]))])
+        trend, var = float(theta @ x), float(x @ cov @ x)
+        calibrated = [offsets[fid] for fid in ids if fid in offsets]
         own = float(np.mean(calibrated)) if calibrated else 0.0
-        weight = cal.std**2 / (cal.std**2 + sigma**2)
-        shift = weight * (float(np.median(depth)) - own)
-        for fid in fids:
+        shift = cal.std**2 / (cal.std**2 + var) * (trend - own)
+        for fid in ids:
             offsets[fid] = offsets.get(fid, 0.0) + shift
         cals[room] = replace(cal, offset=cal.offset + shift, applied=True)
 
@@ -1824,8 +1844,7 @@ def solve_rooms(
                    {"prior_offset": options.floor_start_prior}),
             )
             if options.floor_depth_sigma:
-                _blend_depth_heights(capture, obs, heights, offsets, floor_cals,
-                                     options.floor_depth_sigma)
+                _blend_depth_heights(capture, obs, heights, offsets, floor_cals, options)
             for r, sg in with_segs.items():
                 errs = floor_cals[r].photo_errors if r in floor_cals else None
                 if errs and options.floor_tilt_correct:

@@ -684,8 +684,8 @@ def test_floor_heights_from_depth_correct_a_wrong_floor(tmp_path):
     """The capture's floor_y 12 cm too high (as after vertical drift): every camera seems
     12 cm lower above the floor and the room shrinks by (1.38 / 1.5)^2, which one room's
     photos alone cannot tell; the depth files show the true heights, and with
-    ``floor_depth_sigma`` the room's floor offset is the inverse-variance mean of the
-    calibration's and the depth's."""
+    ``floor_depth_sigma`` the room's floor offset moves towards the depth's, all the way when
+    the depth is trusted, part of it against the prior that floor_y is right at the start."""
     root = write_fixture_capture(tmp_path / "cap", square_room(), **SMALL)
     meta = json.loads((root / "capture.json").read_text())
     meta["floor_y"] = -1.38  # the cameras are 1.5 m above the true floor
@@ -707,11 +707,9 @@ def test_floor_heights_from_depth_correct_a_wrong_floor(tmp_path):
     assert heights and np.allclose(heights, 1.5, atol=0.01)
     assert tight.rooms[0].floor.offset == pytest.approx(-0.12, abs=0.01)
     assert tight.plan.room("room").area == pytest.approx(12.0, rel=0.01)  # measured: 12.00
-    # as uncertain as the calibration: half-way
-    half = run(cal.std)
-    assert half.rooms[0].floor.offset == pytest.approx(0.5 * tight.rooms[0].floor.offset,
-                                                       abs=0.002)
-    assert PlanOptions().resolved("floorplane", "model").floor_depth_sigma == 0.12
+    loose = run(0.05)  # one room's depth against the start prior (1.5 cm, true layouts)
+    assert tight.rooms[0].floor.offset < loose.rooms[0].floor.offset < -0.001
+    assert PlanOptions().resolved("floorplane", "model").floor_depth_sigma == 0.2
     assert PlanOptions().resolved("floorplane", "oracle").floor_depth_sigma == 0.0
     for bad in (-0.1, float("nan"), "0.4"):
         with pytest.raises(ValueError, match="PlanOptions.floor_depth_sigma"):

@@ -79,7 +79,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
                    help="floorplane with --floor calibrate: each room's floor offset is also "
                         "measured from the depth of its photos' floor pixels (reads --depth), "
                         "trusted to this many metres against the calibration's own error; 0: "
-                        "off (default: 0.12 for model layouts, off for oracle layouts)")
+                        "off (default: 0.2 for model layouts, off for oracle layouts)")
     g.add_argument("--notches", action=argparse.BooleanOptionalAction, default=None,
                    help="floorplane: a room whose photos show an inner wall and an empty "
                         "corner is L-shaped, its rectangle with that corner cut away "

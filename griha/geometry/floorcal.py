@@ -70,13 +70,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from griha.geometry.lines import Line, fit_line_robust
 from griha.geometry.manhattan import from_manhattan, to_manhattan
 from griha.geometry.walls import RoomFitError, WallSegment, fit_room_rectangle
 
-__all__ = ["FloorCalibration", "scale_segments", "correct_photo_errors", "calibrate_floors"]
+__all__ = ["FloorCalibration", "scale_segments", "correct_photo_errors", "calibrate_floors",
+           "offset_trend"]
 
 
 @dataclass
@@ -609,3 +610,54 @@ def calibrate_floors(
                                           "floor calibration skipped: no wall is seen by two "
                                           "photos")
     return offsets, cals
+
+
+def offset_trend(
+    offsets: ArrayLike, paths: ArrayLike, sigma: float, *, prior_offset: float = 0.03,
+    prior_rate: float = 0.003, huber: float = 2.0, rounds: int = 5,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """The drift trend ``delta(s) = a + b s`` through rooms' floor offsets measured on their own.
+
+    Each room's offset measured independently of the others (from the depth of its floor, say)
+    is ``delta(s_r) + e_r`` with ``e_r`` of standard deviation ``sigma`` at the room's path
+    length ``s_r``; Gaussian priors ``a ~ N(0, prior_offset)`` (the floor is right where
+    tracking started) and ``b ~ N(0, prior_rate)`` (per metre walked), as in
+    :func:`calibrate_floors`; a room's residual beyond ``huber * sigma`` is down-weighted
+    (iteratively reweighted least squares). Averaging over the rooms of a floor is what one
+    room's noisy measurement lacks.
+
+    Args:
+        offsets: (R,) metres, the rooms' measured floor offsets.
+        paths: (R,) metres, each room's path length from the capture's first photo.
+        sigma: metres, the error of one room's measurement (> 0).
+        prior_offset: metres, prior standard deviation of ``a``.
+        prior_rate: metres per metre, prior standard deviation of ``b``.
+        huber: residuals beyond this many ``sigma`` weigh less.
+        rounds: reweighting rounds.
+
+    Returns:
+        ``(theta, cov)``: (2,) ``(a, b)`` and their (2, 2) posterior covariance; the trend at
+        path ``s`` is ``theta @ [1, s]`` with variance ``[1, s] @ cov @ [1, s]``.
+
+    >>> theta, cov = offset_trend([-0.05, -0.1, -0.15], [25.0, 50.0, 75.0], 1e-4)
+    >>> [round(float(v), 4) + 0.0 for v in theta]  # exact measurements: the line through them
+    [0.0, -0.002]
+    >>> theta, cov = offset_trend([0.1], [0.0], 0.03, prior_offset=0.03)
+    >>> round(float(theta[0]), 3), round(float(np.sqrt(cov[0, 0])), 4)  # half-way to the prior
+    (0.05, 0.0212)
+    """
+    y = np.asarray(offsets, dtype=np.float64).ravel()
+    s = np.asarray(paths, dtype=np.float64).ravel()
+    if y.shape != s.shape:
+        raise ValueError(f"offsets and paths differ in length: {y.shape} and {s.shape}")
+    if not sigma > 0:
+        raise ValueError(f"sigma must be > 0, got {sigma}")
+    X = np.stack([np.ones_like(s), s], axis=1)
+    prior = np.diag([1.0 / prior_offset**2, 1.0 / prior_rate**2])
+    w = np.ones_like(y)
+    for _ in range(max(1, rounds)):
+        H = (X * (w / sigma**2)[:, None]).T @ X + prior
+        theta = np.linalg.solve(H, X.T @ (w * y) / sigma**2)
+        r = np.abs(y - X @ theta)
+        w = np.where(r <= huber * sigma, 1.0, huber * sigma / np.maximum(r, 1e-12))
+    return theta, np.linalg.inv(H)

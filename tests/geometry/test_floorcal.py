@@ -9,6 +9,7 @@ from griha.geometry.floorcal import (
     _rows,
     calibrate_floors,
     correct_photo_errors,
+    offset_trend,
     photo_error_shift,
     scale_segments,
 )
@@ -281,3 +282,28 @@ def test_a_room_without_walls_to_measure_follows_the_capture_trend():
     # without a path there is no trend: the room keeps floor_y
     _, cals = calibrate_floors(rooms, heights, 0.0)
     assert not cals["r3"].applied and cals["r3"].offset == 0.0
+
+
+
+def test_offset_trend_is_the_drift_line_through_rooms_measured_on_their_own():
+    """Rooms measured -3 cm per 10 m of path: the trend is that line, and one room's
+    measurement 31 cm off (at 20 m) is down-weighted instead of lifting the line by 6 cm."""
+    wide = {"prior_offset": 1.0, "prior_rate": 1.0}
+    theta, cov = offset_trend([0.0, -0.03, -0.06], [0.0, 10.0, 20.0], 0.01, **wide)
+    assert theta == pytest.approx([0.0, -0.003], abs=1e-6)
+    # extrapolated to 30 m: the line's standard error there (a + 30 b of a 3-point fit)
+    x = np.array([1.0, 30.0])
+    assert np.sqrt(x @ cov @ x) == pytest.approx(0.01 * np.sqrt(1 / 3 + 20**2 / 200), rel=0.01)
+    rooms = ([0.0, -0.03, 0.25, -0.09, -0.12], [0.0, 10.0, 20.0, 30.0, 40.0])
+    robust, _ = offset_trend(*rooms, 0.01, **wide, rounds=20)
+    plain, _ = offset_trend(*rooms, 0.01, **wide, huber=1e9)
+    assert robust @ [1.0, 20.0] == pytest.approx(-0.055, abs=0.002)  # measured: -0.0550
+    assert plain @ [1.0, 20.0] == pytest.approx(0.002, abs=0.002)  # least squares: +0.0020
+    # the priors: one room at the start, as uncertain as the start prior -> half-way
+    theta, _ = offset_trend([0.1], [0.0], 0.03, prior_offset=0.03)
+    assert theta[0] == pytest.approx(0.05, abs=1e-6)
+    with pytest.raises(ValueError, match="differ in length"):
+        offset_trend([0.0, 0.1], [0.0], 0.01)
+    with pytest.raises(ValueError, match="sigma must be > 0"):
+        offset_trend([0.0], [0.0], 0.0)
+
