@@ -59,8 +59,8 @@ from griha.geometry.doors import (
 from griha.geometry.floorcal import (
     FloorCalibration,
     calibrate_floors,
-    offset_trend,
     correct_photo_errors,
+    offset_trend,
     scale_segments,
 )
 from griha.geometry.lines import Line, rotation_2d
