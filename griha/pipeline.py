@@ -1733,7 +1733,7 @@ def _blend_depth_heights(
     fids = {room: [f.id for f in capture.frames_of(room) if f.id in obs and f.id in heights]
             for room in capture.rooms}
     measured, at = [], []
-    for room, ids in fids.items():
+    for ids in fids.values():
         depth = [heights[fid] - obs[fid].depth_height for fid in ids
                  if obs[fid].depth_height is not None]
         if depth:
