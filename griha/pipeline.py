@@ -1755,7 +1755,11 @@ def _blend_depth_heights(
         shift = cal.std**2 / (cal.std**2 + var) * (trend - own)
         for fid in ids:
             offsets[fid] = offsets.get(fid, 0.0) + shift
-        cals[room] = replace(cal, offset=cal.offset + shift, applied=True)
+        warning = cal.warning
+        if warning and abs(shift) >= 0.0005:  # it quotes the calibration's own offset
+            warning += (f"; {100 * (own + shift):+.1f} cm with the depth maps' drift trend "
+                        f"({100 * trend:+.1f} cm)")
+        cals[room] = replace(cal, offset=cal.offset + shift, applied=True, warning=warning)
 
 
 def _guard_refined_rooms(capture: Capture, before: list[RoomReport], after: list[RoomReport],

@@ -707,6 +707,8 @@ def test_floor_heights_from_depth_correct_a_wrong_floor(tmp_path):
     assert heights and np.allclose(heights, 1.5, atol=0.01)
     assert tight.rooms[0].floor.offset == pytest.approx(-0.12, abs=0.01)
     assert tight.plan.room("room").area == pytest.approx(12.0, rel=0.01)  # measured: 12.00
+    # the room report's message quotes the offset applied, not the calibration's alone
+    assert any("with the depth maps' drift trend" in w for w in tight.rooms[0].warnings)
     loose = run(0.05)  # one room's depth against the start prior (1.5 cm, true layouts)
     assert tight.rooms[0].floor.offset < loose.rooms[0].floor.offset < -0.001
     assert PlanOptions().resolved("floorplane", "model").floor_depth_sigma == 0.2
