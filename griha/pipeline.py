@@ -387,8 +387,15 @@ class PlanOptions:
             4.11 / 3.85 / 3.74, 5.17 / 4.74 / 4.90 / 5.00 %. Blending each room with its own
             depth measurement instead of the trend gained less (0.12: held-out 3.98 / 5.03 /
             7.55 %, ``results/model_plans_floor_depth_*.md``), a fixed 0.4 : 0.6 blend lost in
-            offices (5.02 -> 7.80 %). 0: off. None: 0.2 for learned layouts, 0 for true ones
-            (whose calibration is better than the depth network's heights).
+            offices (5.02 -> 7.80 %). With the capture's own depth files (true depth here; a
+            depth sensor's would be near it) and true layouts, 0.02 takes Table 3's oracle
+            rows from 1.06 / 1.58 / 1.18 to 0.67 / 0.86 / 0.77 % area (5 floors) and from
+            1.12 / 1.52 / 1.22 to 0.72 / 0.76 / 0.72 % (15 floors; ``python eval/tables.py
+            -m dataset=classrooms,offices,labs method=floorplane inputs=oracle [floors=15]
+            +options.floor_depth_sigma=0.02 results_dir=outputs/fds_oracle``); not a default,
+            as a phone's depth files may be far from exact. 0: off. None: 0.2 for learned
+            layouts, 0 for true ones (whose calibration is better than the depth network's
+            heights).
         upright: turn photos stored sideways or upside down (by their pose's gravity; a phone
             held in portrait whose app stores the sensor's landscape image and pose) upright
             before the networks and the boundary extraction see them (see
