@@ -731,6 +731,9 @@ class Inputs:
             edges), kept per ``(frame id, what)`` with the map it came from, so that later
             passes and plans from the same inputs do not scan full-size maps again
             (:func:`_from_layout`).
+        depth_heights: per photo with depth, the camera's height above the floor that the
+            depth of its layout's floor pixels shows (metres; None: too few), where the floor
+            is estimated from depth or ``PlanOptions.floor_depth_sigma`` asks for it.
     """
 
     layouts: dict[str, NDArray[np.uint8]]
@@ -746,6 +749,7 @@ class Inputs:
     warnings: list[str] = field(default_factory=list)
     derived: dict[tuple[str, str], tuple[NDArray[np.uint8], Any]] = field(
         default_factory=dict, repr=False)
+    depth_heights: dict[str, float | None] = field(default_factory=dict)
 
 
 def _from_layout(inputs: Inputs, fid: str, what: str, fn: Callable[[NDArray[np.uint8]], Any]):
@@ -1100,6 +1104,7 @@ def load_inputs(
 
     floor_y, floor_src = capture.floor_y, "capture"
     room_floor: dict[str, float] = {}
+    depth_heights: dict[str, float | None] = {}
     depths: dict[str, NDArray[np.float32]] = {}
     t0 = time.perf_counter()
     for_floor = needs_depth(method, capture.floor_y, opts.floor)
@@ -1127,8 +1132,11 @@ def load_inputs(
                     f.intrinsics.fx / f.intrinsics.width for f in depth_frames])
                 depths = {f.id: np.asarray(p, dtype=np.float32)
                           for f, p in zip(depth_frames, preds, strict=True)}
-        if floor_y is None or (method == "floorplane" and opts.floor == "depth"):
-            room_floor = _room_floors(capture, _camera_heights(capture, layouts, depths))
+        floor_from_depth = floor_y is None or (method == "floorplane" and opts.floor == "depth")
+        if depths and (floor_from_depth or (method == "floorplane" and opts.floor_depth_sigma)):
+            depth_heights = _camera_heights(capture, layouts, depths)
+        if floor_from_depth:
+            room_floor = _room_floors(capture, depth_heights)
             if floor_y is None:
                 floor_y, floor_src = float(np.median(list(room_floor.values()))), "estimated"
             else:
@@ -1176,7 +1184,7 @@ def load_inputs(
         room_floor = {r: room_floor.get(r, floor_y) for r in capture.rooms}
     return Inputs(layouts, depths, boxes, floor_y, floor_src,
                   {"layout": layout, "depth": depth if depths else "unused", "doors": doors},
-                  seconds, room_floor, images, warnings=notes)
+                  seconds, room_floor, images, warnings=notes, depth_heights=depth_heights)
 
 
 def _camera_heights(capture: Capture, layouts, depths) -> dict[str, float | None]:
@@ -1268,9 +1276,8 @@ def observe_frames(
                 if seg is not None:
                     o.segments.append(seg)
             o.points = np.concatenate(parts) if parts else np.zeros((0, 2))
-            if options.floor_depth_sigma and f.id in inputs.depths:
-                o.depth_height = _camera_heights(capture, {f.id: lab},
-                                                 {f.id: inputs.depths[f.id]}).get(f.id)
+            if options.floor_depth_sigma:
+                o.depth_height = inputs.depth_heights.get(f.id)
             # the corner rays serve the walls of re-split (learned) layouts, and with true
             # layouts only a side that no photo shows the foot of (solve_rooms)
             for uv in (_from_layout(inputs, f.id, "wall_wall", wall_wall_edges).values()
@@ -1739,23 +1746,24 @@ def _blend_depth_heights(
     path = path_lengths(capture)
     fids = {room: [f.id for f in capture.frames_of(room) if f.id in obs and f.id in heights]
             for room in capture.rooms}
-    measured, at = [], []
-    for ids in fids.values():
+    at = {room: float(np.mean([path[fid] for fid in ids])) for room, ids in fids.items() if ids}
+    measured, measured_at = [], []
+    for room, ids in fids.items():
         depth = [heights[fid] - obs[fid].depth_height for fid in ids
                  if obs[fid].depth_height is not None]
         if depth:
             measured.append(float(np.median(depth)))
-            at.append(float(np.mean([path[fid] for fid in ids])))
+            measured_at.append(at[room])
     if not measured:
         return
-    theta, cov = offset_trend(measured, at, options.floor_depth_sigma,
+    theta, cov = offset_trend(measured, measured_at, options.floor_depth_sigma,
                               prior_offset=options.floor_start_prior or 0.03,
                               prior_rate=options.floor_rate_prior or 0.003)
     for room, ids in fids.items():
         cal = cals.get(room)
         if cal is None or not np.isfinite(cal.std) or not ids:
             continue
-        x = np.array([1.0, float(np.mean([path[fid] for fid in ids]))])
+        x = np.array([1.0, at[room]])
         trend, var = float(theta @ x), float(x @ cov @ x)
         calibrated = [offsets[fid] for fid in ids if fid in offsets]
         own = float(np.mean(calibrated)) if calibrated else 0.0
