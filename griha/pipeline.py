@@ -396,6 +396,17 @@ class PlanOptions:
             as a phone's depth files may be far from exact. 0: off. None: 0.2 for learned
             layouts, 0 for true ones (whose calibration is better than the depth network's
             heights).
+        floor_depth_bias: with ``floor_depth_sigma``: metres, the prior standard deviation of
+            a bias that all of a capture's depth heights share (a depth network's scale error
+            on photos unlike its training set lifts every room's floor alike; see
+            :func:`~griha.geometry.floorcal.offset_trend`'s ``bias_prior``): the depth maps
+            then measure the drift's rate, and its offset at the start is the capture's
+            ``floor_y`` (``floor_start_prior``). None or 0: no bias term.
+        camera_margin: floor-plane: metres a room's wall is put beyond the farthest of the
+            room's own corner photos' cameras when any of them stood outside it (a side that
+            no wall segment supports, placed from stray evidence; see
+            :func:`~griha.geometry.walls.fit_room_rectangle`'s ``cameras``), with a warning.
+            A corner photo is taken from inside its room. 0: off.
         upright: turn photos stored sideways or upside down (by their pose's gravity; a phone
             held in portrait whose app stores the sensor's landscape image and pose) upright
             before the networks and the boundary extraction see them (see
@@ -600,6 +611,8 @@ class PlanOptions:
     floor_tilt: bool | None = None
     floor_tilt_correct: bool = True
     floor_depth_sigma: float | None = None
+    floor_depth_bias: float | None = None
+    camera_margin: float = 0.3
     yaw_correction: Literal["photo", "room", "none"] = "room"
     register_doors: bool = True
     resplit_walls: bool | None = None
@@ -669,6 +682,13 @@ class PlanOptions:
         if v is not None and not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
             raise ValueError("PlanOptions.floor_depth_sigma: expected metres >= 0 or None, "
                              f"got {v!r}")
+        v = self.floor_depth_bias
+        if v is not None and not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
+            raise ValueError("PlanOptions.floor_depth_bias: expected metres >= 0 or None, "
+                             f"got {v!r}")
+        v = self.camera_margin
+        if not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
+            raise ValueError(f"PlanOptions.camera_margin: expected metres >= 0, got {v!r}")
         v = self.ceiling_depth_tolerance
         if not (isinstance(v, (int, float)) and 0 < v < 1):
             raise ValueError("PlanOptions.ceiling_depth_tolerance: expected a number in (0, 1), "
@@ -1758,7 +1778,8 @@ def _blend_depth_heights(
         return
     theta, cov = offset_trend(measured, measured_at, options.floor_depth_sigma,
                               prior_offset=options.floor_start_prior or 0.03,
-                              prior_rate=options.floor_rate_prior or 0.003)
+                              prior_rate=options.floor_rate_prior or 0.003,
+                              bias_prior=options.floor_depth_bias or None)
     for room, ids in fids.items():
         cal = cals.get(room)
         if cal is None or not np.isfinite(cal.std) or not ids:
@@ -1892,7 +1913,11 @@ def solve_rooms(
                                 corner_adjust=bool(options.corner_adjust),
                                 ray_sd=options.corner_ray_sd, wall_sd=options.corner_wall_sd,
                                 photo_offset=options.wall_photo_offset,
-                                range_power=options.wall_range_power)
+                                range_power=options.wall_range_power,
+                                cameras=([world_to_plan(f.pose.t)
+                                          for f in capture.frames_of(room, "corner")]
+                                         if options.camera_margin else None),
+                                camera_margin=options.camera_margin)
                 try:
                     fit = fit_room_rectangle(segs, theta,
                                              fill_missing=bool(options.resplit_walls),

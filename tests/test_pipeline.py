@@ -716,3 +716,7 @@ def test_floor_heights_from_depth_correct_a_wrong_floor(tmp_path):
     for bad in (-0.1, float("nan"), "0.4"):
         with pytest.raises(ValueError, match="PlanOptions.floor_depth_sigma"):
             PlanOptions(floor_depth_sigma=bad).resolved("floorplane", "model")
+    for name in ("floor_depth_bias", "camera_margin"):
+        for bad in (-0.1, float("nan"), "0.4"):
+            with pytest.raises(ValueError, match=f"PlanOptions.{name}"):
+                PlanOptions(**{name: bad}).resolved("floorplane", "model")

@@ -80,6 +80,11 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         "measured from the depth of its photos' floor pixels (reads --depth), "
                         "trusted to this many metres against the calibration's own error; 0: "
                         "off (default: 0.2 for model layouts, off for oracle layouts)")
+    g.add_argument("--camera-margin", type=float, default=0.3, metavar="METRES",
+                   help="floorplane: a wall with any of its room's own corner-photo cameras "
+                        "outside it moves out to this many metres beyond them, with a "
+                        "warning (a photo is taken from inside its room); 0: off "
+                        "(default: 0.3)")
     g.add_argument("--notches", action=argparse.BooleanOptionalAction, default=None,
                    help="floorplane: a room whose photos show an inner wall and an empty "
                         "corner is L-shaped, its rectangle with that corner cut away "
@@ -320,6 +325,7 @@ def _options(args: argparse.Namespace):
                        ceiling_depth_check=args.ceiling_depth_check, upright=args.upright,
                        notches=args.notches, notch_corners=args.corner_notches,
                        floor_depth_sigma=args.floor_depth_sigma,
+                       camera_margin=args.camera_margin,
                        **({} if args.layout_post else {"layout_type_fit": 0.0,
                                                        "layout_floor_anchor": 0.0,
                                                        "layout_ceiling_anchor": 0.0}))

@@ -614,7 +614,8 @@ def calibrate_floors(
 
 def offset_trend(
     offsets: ArrayLike, paths: ArrayLike, sigma: float, *, prior_offset: float = 0.03,
-    prior_rate: float = 0.003, huber: float = 2.0, rounds: int = 5,
+    prior_rate: float = 0.003, bias_prior: float | None = None, huber: float = 2.0,
+    rounds: int = 5,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """The drift trend ``delta(s) = a + b s`` through rooms' floor offsets measured on their own.
 
@@ -632,6 +633,12 @@ def offset_trend(
         sigma: metres, the error of one room's measurement (> 0).
         prior_offset: metres, prior standard deviation of ``a``.
         prior_rate: metres per metre, prior standard deviation of ``b``.
+        bias_prior: metres, or None (no bias). The measurements share one unknown bias
+            ``c ~ N(0, bias_prior)`` (a depth network's scale error on one capture's photos
+            lifts every room's floor alike): ``offsets[r] = a + b s_r + c + e_r``; the result
+            is the trend ``(a, b)`` without it. Only the prior on ``a`` tells ``a`` from
+            ``c``, so with a wide ``bias_prior`` the measurements give the drift rate ``b``
+            and the offset at the start stays near ``a``'s prior.
         huber: residuals beyond this many ``sigma`` weigh less.
         rounds: reweighting rounds.
 
@@ -645,6 +652,9 @@ def offset_trend(
     >>> theta, cov = offset_trend([0.1], [0.0], 0.03, prior_offset=0.03)
     >>> round(float(theta[0]), 3), round(float(np.sqrt(cov[0, 0])), 4)  # half-way to the prior
     (0.05, 0.0212)
+    >>> theta, cov = offset_trend([0.1, 0.05, 0.0], [0.0, 25.0, 50.0], 1e-4, bias_prior=1.0)
+    >>> [round(float(v), 3) + 0.0 for v in theta]  # a common +0.1 is the bias; the rate stays
+    [0.0, -0.002]
     """
     y = np.asarray(offsets, dtype=np.float64).ravel()
     s = np.asarray(paths, dtype=np.float64).ravel()
@@ -652,12 +662,16 @@ def offset_trend(
         raise ValueError(f"offsets and paths differ in length: {y.shape} and {s.shape}")
     if not sigma > 0:
         raise ValueError(f"sigma must be > 0, got {sigma}")
-    X = np.stack([np.ones_like(s), s], axis=1)
-    prior = np.diag([1.0 / prior_offset**2, 1.0 / prior_rate**2])
+    if bias_prior is not None and not bias_prior > 0:
+        raise ValueError(f"bias_prior must be > 0 or None, got {bias_prior}")
+    cols = [np.ones_like(s), s] + ([np.ones_like(s)] if bias_prior is not None else [])
+    X = np.stack(cols, axis=1)
+    var = [prior_offset**2, prior_rate**2] + ([bias_prior**2] if bias_prior is not None else [])
+    prior = np.diag(1.0 / np.asarray(var))
     w = np.ones_like(y)
     for _ in range(max(1, rounds)):
         H = (X * (w / sigma**2)[:, None]).T @ X + prior
         theta = np.linalg.solve(H, X.T @ (w * y) / sigma**2)
         r = np.abs(y - X @ theta)
         w = np.where(r <= huber * sigma, 1.0, huber * sigma / np.maximum(r, 1e-12))
-    return theta, np.linalg.inv(H)
+    return theta[:2], np.linalg.inv(H)[:2, :2]

@@ -10,11 +10,11 @@ rectangle of its four walls, in the Manhattan frame ``theta`` (see
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Literal
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from griha.geometry.lines import Line, fit_line_robust, intersect_lines, rotation_2d
 from griha.geometry.manhattan import axis_deviation, from_manhattan, to_manhattan
@@ -206,6 +206,8 @@ def fit_room_rectangle(
     ray_sd: float = 0.01,
     photo_offset: Literal["mean", "outer"] = "mean",
     range_power: float = 0.0,
+    cameras: ArrayLike | None = None,
+    camera_margin: float = 0.3,
 ) -> RoomFit:
     """Fit a rectangular room to all of its photos' wall segments together.
 
@@ -256,6 +258,12 @@ def fit_room_rectangle(
             median point; with ``"mean"`` the mean over its segments): a boundary pixel's
             footprint on the floor grows as ``r^2``, so far views measure a wall less well.
             0: every photo weighs the same.
+        cameras: (N, 2) plan metres or None, with ``fixed_directions``: where the room's own
+            photos were taken from, inside the room. A wall with one of them outside it (a
+            side placed from stray evidence: no wall segment, a corner ray that met the
+            wrong wall) moves out to ``camera_margin`` metres beyond the farthest one, with
+            a warning: the true wall lies at least there.
+        camera_margin: metres, see ``cameras``.
 
     Returns:
         The :class:`RoomFit`.
@@ -377,6 +385,9 @@ def fit_room_rectangle(
                                        ray_sd=ray_sd)
         if n_used:
             warnings.append(f"walls adjusted to {n_used} photo(s)' corner rays")
+    if cameras is not None and len(cameras) and fixed_directions:
+        cams_m = to_manhattan(np.asarray(cameras, dtype=np.float64).reshape(-1, 2), theta)
+        warnings.extend(_contain_cameras(walls, cams_m, camera_margin, names))
     b, r, t, lf = walls[(0, -1)], walls[(1, 1)], walls[(0, 1)], walls[(1, -1)]
     if fixed_directions:
         rect_m = np.array(
@@ -394,6 +405,30 @@ def fit_room_rectangle(
         raise RoomFitError("walls cross: the fitted rectangle is empty")
     frames = sorted({s.frame for s in used})
     return RoomFit(polygon=polygon, walls=[b, r, t, lf], frames=frames, warnings=warnings)
+
+
+def _contain_cameras(walls: dict[tuple[int, int], Wall], cams_m: NDArray[np.float64],
+                     margin: float, names: dict[tuple[int, int], str]) -> list[str]:
+    """Move each wall with a camera beyond it out to ``margin`` beyond the farthest camera.
+
+    ``walls`` ((axis, side) -> :class:`Wall`, Manhattan frame) is updated in place;
+    ``cams_m`` (N, 2) Manhattan-frame metres. Returns the warnings.
+    """
+    cams_m = np.asarray(cams_m, dtype=np.float64).reshape(-1, 2)
+    cams_m = cams_m[np.all(np.isfinite(cams_m), axis=1)]
+    out = []
+    for (ax, side), wall in walls.items():
+        if not len(cams_m):
+            break
+        far = float((cams_m[:, 1 - ax] * side).max())  # the farthest camera towards the wall
+        if far > wall.offset * side:
+            new = side * (far + margin)
+            n = int((cams_m[:, 1 - ax] * side > wall.offset * side).sum())
+            out.append(f"{names[(ax, side)]} side: {n} of the room's own camera(s) stood "
+                       f"outside it; moved out {abs(new - wall.offset):.2f} m to {margin:g} m "
+                       "beyond them")
+            walls[(ax, side)] = replace(wall, offset=new)
+    return out
 
 
 def adjust_to_corner_rays(

@@ -224,12 +224,31 @@ class Capture:
                                f"decoded as an image ({exc})") from None
 
     def load_depth(self, frame: Frame) -> NDArray[np.float32]:
-        """(H, W) Z depth of ``frame`` in metres, 0 where unknown.
+        """(H, W) Z depth of ``frame`` in metres, 0 where unknown, at the image's size.
+
+        A depth file of another size but the image's aspect ratio (a phone's depth API
+        writes depth at a lower resolution than the photo's) covers the same view; it is
+        resampled to the image's size, bilinearly where all the pixels interpolated between
+        have a value, by nearest neighbour elsewhere (0, no value, is never blended in).
 
         Raises:
             CaptureError: when the frame has no ``depth`` file.
         """
-        return read_depth_png(self.path(self._required_file(frame, "depth")))
+        import cv2
+
+        depth = read_depth_png(self.path(self._required_file(frame, "depth")))
+        size = self._stored_size(frame)
+        if depth.shape[::-1] != size:
+            smooth = cv2.resize(depth, size, interpolation=cv2.INTER_LINEAR)
+            full = cv2.resize((depth > 0).astype(np.float32), size,
+                              interpolation=cv2.INTER_LINEAR) > 1.0 - 1e-6
+            depth = np.where(full, smooth,
+                             cv2.resize(depth, size, interpolation=cv2.INTER_NEAREST))
+        return depth
+
+    def _stored_size(self, frame: Frame) -> tuple[int, int]:
+        """``(width, height)`` of ``frame``'s image as stored."""
+        return frame.intrinsics.width, frame.intrinsics.height
 
     def load_layout(self, frame: Frame) -> NDArray[np.uint8]:
         """(H, W) layout label map of ``frame`` (0 unknown, 1 floor, 2 ceiling, 3.. walls).
@@ -475,6 +494,9 @@ def _check_image(errors: ErrorCollector, path: str, full: Path, K: Intrinsics) -
         errors.add(path, f"expected image size {K.width}x{K.height} (intrinsics), got {w}x{h}")
 
 
+DEPTH_ASPECT_TOLERANCE = 0.01  # a depth file's aspect ratio against the image's, relative
+
+
 def _check_raster(
     errors: ErrorCollector, path: str, full: Path, K: Intrinsics, dtype: type, what: str
 ) -> None:
@@ -493,8 +515,13 @@ def _check_raster(
         )
         return
     h, w = arr.shape
-    if (w, h) != (K.width, K.height):
-        errors.add(path, f"expected size {K.width}x{K.height} (intrinsics), got {w}x{h}")
+    if (w, h) == (K.width, K.height):
+        return
+    if dtype is np.uint16 and abs(w * K.height / (h * K.width) - 1.0) <= DEPTH_ASPECT_TOLERANCE:
+        return  # depth of the photo's view at another resolution (a phone's depth API's)
+    errors.add(path, f"expected size {K.width}x{K.height} (intrinsics)"
+               + (" or a depth map of the same aspect ratio" if dtype is np.uint16 else "")
+               + f", got {w}x{h}")
 
 
 def _doors(errors: ErrorCollector, path: str, value: Any, K: Intrinsics):

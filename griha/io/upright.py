@@ -43,6 +43,11 @@ class UprightCapture(Capture):
         """(H, W) Z depth in metres of ``frame``, upright (see :meth:`Capture.load_depth`)."""
         return turn_raster(super().load_depth(frame), self.turns.get(frame.id, 0))
 
+    def _stored_size(self, frame: Frame) -> tuple[int, int]:
+        """``(width, height)`` of ``frame``'s image as stored (before it was turned)."""
+        w, h = frame.intrinsics.width, frame.intrinsics.height
+        return (h, w) if self.turns.get(frame.id, 0) % 2 else (w, h)
+
     def load_layout(self, frame: Frame) -> NDArray[np.uint8]:
         """(H, W) layout label map of ``frame``, upright (see :meth:`Capture.load_layout`)."""
         return turn_raster(super().load_layout(frame), self.turns.get(frame.id, 0))

@@ -44,7 +44,6 @@ from griha.io.capture import (
     Frame,
     Intrinsics,
     read_capture,
-    read_depth_png,
     read_layout_png,
     write_capture,
     write_depth_png,
@@ -160,7 +159,7 @@ def _write_rasters(cap: Capture, f: Frame, dst: Path, raster: Raster, jpeg: bool
     Image.fromarray(raster(cap.load_image(f), False)).save(
         target(image), **({"quality": JPEG_QUALITY} if jpeg else {}))
     if f.depth is not None:
-        write_depth_png(target(f.depth), raster(read_depth_png(cap.path(f.depth)), True))
+        write_depth_png(target(f.depth), raster(cap.load_depth(f), True))
     if f.layout is not None:
         write_layout_png(target(f.layout), raster(read_layout_png(cap.path(f.layout)), True))
     return image

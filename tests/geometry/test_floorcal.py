@@ -307,3 +307,20 @@ def test_offset_trend_is_the_drift_line_through_rooms_measured_on_their_own():
     with pytest.raises(ValueError, match="sigma must be > 0"):
         offset_trend([0.0], [0.0], 0.0)
 
+
+
+def test_offset_trend_with_a_common_bias_keeps_only_the_drift_rate():
+    """Rooms measured 8 cm high plus the -3 cm per 10 m drift: with ``bias_prior`` the 8 cm is
+    the measurements' bias, the trend starts at the start prior's 0 and keeps the rate; without
+    it the start prior (3 cm) and the data share the 8 cm: hand-worked posterior below."""
+    rooms = ([0.08, 0.05, 0.02], [0.0, 10.0, 20.0])
+    theta, cov = offset_trend(*rooms, 0.01, prior_offset=0.03, prior_rate=1.0, bias_prior=10.0)
+    assert theta == pytest.approx([0.0, -0.003], abs=1e-4)
+    # the start's uncertainty is the prior's again: the data cannot tell a from the bias
+    assert np.sqrt(cov[0, 0]) == pytest.approx(0.03, rel=0.01)
+    theta, _ = offset_trend(*rooms, 0.01, prior_offset=0.03, prior_rate=1.0)
+    # no bias term: the line's intercept has variance 0.01**2 (1/3 + 10**2 / 200) from the data
+    # (precision 12000) against the prior's 1 / 0.03**2: a = 0.08 * 12000 / (12000 + 1111)
+    assert theta[0] == pytest.approx(0.08 * 12000 / (12000 + 1 / 0.0009), abs=1e-4)
+    with pytest.raises(ValueError, match="bias_prior must be > 0"):
+        offset_trend(*rooms, 0.01, bias_prior=0.0)

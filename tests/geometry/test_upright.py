@@ -22,7 +22,7 @@ from griha.geometry.upright import (
     turn_raster,
     upright_turns,
 )
-from griha.io import read_capture, read_layout_png
+from griha.io import read_capture, read_depth_png, read_layout_png, write_depth_png
 from griha.io.upright import UprightCapture, upright_capture
 from griha.io.variants import VARIANTS, write_variant
 from griha.pipeline import make_plan
@@ -88,6 +88,7 @@ def test_sideways_capture_gives_the_upright_plan(tmp_path):
     f0 = view.frames[0]
     assert view.load_layout(f0).shape == (120, 160)
     np.testing.assert_array_equal(view.load_layout(f0), read_layout_png(src / f0.layout))
+    np.testing.assert_array_equal(view.load_depth(f0), read_depth_png(src / f0.depth))
     ref = make_plan(read_capture(src))
     got = make_plan(cap)
     assert sorted(got.turns.values()) == [turns] * len(cap.frames)
@@ -193,3 +194,21 @@ def test_a_capture_mixing_upright_and_sideways_photos(tmp_path):
     ref = make_plan(read_capture(src))
     for room in ref.plan.rooms:
         np.testing.assert_allclose(got.plan.room(room.id).polygon, room.polygon, atol=1e-6)
+
+
+def test_a_sideways_depth_map_at_a_lower_resolution_is_read_upright_at_the_image_size(tmp_path):
+    """The sideways photo is 120x160 as stored, its depth file 60x80: upright, 160x120 (the
+    photo's upright size), and the upright full-resolution depth at every second pixel."""
+    src = write_fixture_capture(tmp_path / "cap", l_building(), width=160, height=120,
+                                focal=131.25)
+    side = write_variant(src, tmp_path / "side", "sideways")
+    f0 = read_capture(side).frames[0]
+    full = read_depth_png(side / f0.depth)
+    assert full.shape == (160, 120)
+    write_depth_png(side / f0.depth, full[::2, ::2])
+    view = upright_capture(read_capture(side))
+    depth = view.load_depth(view.frames[0])
+    assert depth.shape == (120, 160)
+    upright = read_depth_png(src / f0.depth)
+    rows, cols = np.nonzero(upright[::2, ::2] > 0)
+    assert np.median(np.abs(depth[::2, ::2] - upright[::2, ::2])[rows, cols]) < 0.05

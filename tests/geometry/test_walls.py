@@ -217,3 +217,33 @@ def test_one_photo_far_off_against_four_that_agree(support, right_x):
     fit = fit_room_rectangle(segs, 0.0, support=support)
     xs = sorted({round(float(x), 6) for x in fit.polygon[:, 0]})
     assert xs == [0.0, right_x]
+
+
+def test_a_wall_with_the_rooms_own_cameras_outside_it_moves_out_beyond_them():
+    """Room x in [0, 4], y in [0, 3] whose left wall a corner ray put at x = 1.6 (the ray met
+    the wrong corner): the cameras at x = 1.2 and 0.8 stood outside it, so the left wall moves
+    to 0.3 m beyond the farthest, x = 0.5; the other walls (cameras inside) stay."""
+    segs = [s for s in _segments() if not np.allclose(s.points[:, 0], 0.0)]
+    rays = [_ray((2.5, 1.0), (1.6, 3.0))]
+    fit = fit_room_rectangle(segs, 0.0, fill_missing=True, corner_rays=rays)
+    assert fit.polygon[:, 0].min() == pytest.approx(1.6)  # without the cameras
+    cams = [(2.0, 1.5), (0.8, 2.0), (1.2, 1.0), (3.5, 1.0)]
+    fit = fit_room_rectangle(segs, 0.0, fill_missing=True, corner_rays=rays, cameras=cams)
+    assert fit.polygon[:, 0].min() == pytest.approx(0.5)
+    assert fit.polygon[:, 0].max() == pytest.approx(4.0)
+    assert sorted(fit.polygon[:, 1]) == pytest.approx([0, 0, 3, 3])
+    assert any("left side: 2 of the room's own camera(s) stood outside it; moved out 1.10 m"
+               in w for w in fit.warnings)
+    # in a turned frame the same, and cameras inside every wall change nothing
+    theta = np.deg2rad(30.0)
+    R = np.array([[np.cos(theta), -np.sin(theta)], [np.sin(theta), np.cos(theta)]])
+    turned = [segment_from_points(s.frame, s.label, s.points @ R.T, R @ s.camera)
+              for s in segs]
+    fit = fit_room_rectangle(turned, theta, fill_missing=True,
+                             corner_rays=[(R @ o, R @ d) for o, d in rays],
+                             cameras=np.asarray(cams) @ R.T, camera_margin=0.2)
+    xs = (fit.polygon @ R)[:, 0]  # back to the room's frame
+    assert xs.min() == pytest.approx(0.6) and xs.max() == pytest.approx(4.0)
+    full = fit_room_rectangle(_segments(), 0.0, cameras=cams)
+    assert sorted(map(tuple, np.round(full.polygon, 9))) == [(0, 0), (0, 3), (4, 0), (4, 3)]
+    assert not any("outside" in w for w in full.warnings)

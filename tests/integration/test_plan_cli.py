@@ -58,10 +58,12 @@ def test_back_end_switches_reach_the_pipeline(synth_capture, tmp_path):
     assert main(["plan", str(synth_capture), "--out", str(out), *ORACLE, "--manhattan", "lines",
                  "--wall-support", "consensus", "--ceiling-rescue", "--ceiling-refine",
                  "--no-layout-post", "--ceiling-depth-check", "--no-notches",
-                 "--no-corner-notches", "--floor-depth-sigma", "0.1"]) == 0
+                 "--no-corner-notches", "--floor-depth-sigma", "0.1",
+                 "--camera-margin", "0.5"]) == 0
     report = json.loads((out / "report.json").read_text())
     assert report["options"]["ceiling_depth_check"] is True
     assert report["options"]["floor_depth_sigma"] == 0.1
+    assert report["options"]["camera_margin"] == 0.5
     assert report["options"]["notches"] is False
     assert report["options"]["notch_corners"] is False
     assert report["inputs"]["depth"] == "oracle"  # read for the check

@@ -129,8 +129,28 @@ def test_depth_and_layout_types(broken_capture):
     problems = _problems(broken_capture(mutate))
     assert any("frames[0].depth: expected a single-channel uint16 PNG" in p for p in problems)
     assert any("frames[1].layout: expected a single-channel uint8 PNG" in p for p in problems)
-    assert any("frames[2].depth: expected size 64x48 (intrinsics), got 64x10" in p
-               for p in problems)
+    assert any("frames[2].depth: expected size 64x48 (intrinsics) or a depth map of the same "
+               "aspect ratio, got 64x10" in p for p in problems)
+
+
+def test_a_depth_map_at_a_lower_resolution_is_read_at_the_image_size(broken_capture):
+    """A 16x12 depth file for a 64x48 photo (a phone's depth API's resolution): valid; read
+    as 64x48, bilinear inside and between valued pixels (a ramp stays a ramp), holes (0) kept
+    and never blended into their neighbours."""
+    ramp = np.tile(np.linspace(1.0, 4.0, 16, dtype=np.float32), (12, 1))
+    ramp[6:, 12:] = 0.0  # no value there
+
+    def mutate(data, root):
+        write_depth_png(root / data["frames"][0]["depth"], ramp)
+
+    cap = read_capture(broken_capture(mutate))
+    depth = cap.load_depth(cap.frames[0])
+    assert depth.shape == (48, 64)
+    assert depth[2, 30] == pytest.approx((depth[2, 29] + depth[2, 31]) / 2, abs=1e-3)  # linear
+    assert depth[:, :40].min() == pytest.approx(1.0) and depth[0, 40:].max() <= 4.0 + 1e-3
+    hole = depth[30:, 52:]  # nearest to the 0 pixels: 0, never between 0 and a value
+    assert np.all((hole == 0) | (hole >= 3.0))
+    assert (depth[24:, 48:] == 0).mean() > 0.7
 
 
 def test_all_problems_reported_at_once(broken_capture):
