@@ -401,7 +401,15 @@ class PlanOptions:
             on photos unlike its training set lifts every room's floor alike; see
             :func:`~griha.geometry.floorcal.offset_trend`'s ``bias_prior``): the depth maps
             then measure the drift's rate, and its offset at the start is the capture's
-            ``floor_y`` (``floor_start_prior``). None or 0: no bias term.
+            ``floor_y`` (``floor_start_prior``). None or 0: no bias term (the default). On
+            the Structured3D floor (``eval/real_layout.py``'s sessions, network layouts) the
+            depth heights came out 5.4 cm low on average and made the rooms' heights worse
+            (3.3 -> 4.5 cm rms, area 14.28 -> 14.87 %); 0.1 / 0.3 took that to 4.0 / 3.9 cm
+            and 14.50 / 14.43 %, but on the synthetic floors the bias term cost labs 0.1-0.6
+            points (area MAPE, 0 / 0.1 / 0.3: held-out 3.89 / 3.98 / 4.02, 4.79 / 4.69 /
+            4.60, 7.41 / 7.61 / 7.83 %; selection set 3.90 / 3.90 / 3.90, 3.74 / 3.73 /
+            3.73, 5.00 / 5.12 / 5.18 %; ``python eval/model_plans.py ... --variant
+            bias30:floor_depth_bias=0.3``, ``/tmp`` one-offs).
         camera_margin: floor-plane: metres a room's wall is put beyond the farthest of the
             room's own corner photos' cameras when any of them stood outside it (a side that
             no wall segment supports, placed from stray evidence; see

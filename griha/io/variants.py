@@ -17,6 +17,9 @@ costs:
 - ``jpeg``: the photos compressed harder, as JPEG of quality 70 (``images/<name>.jpg``;
   capture apps choose their own; the synthetic world's phones write 78-95);
 - ``no_floor_y``: ``floor_y`` unknown (no ARCore plane);
+- ``depth_quarter``: ``floor_y`` unknown and the depth files at a quarter of the photos'
+  width and height (every fourth pixel), as a phone's depth API writes them: the floor
+  then comes from that depth;
 - ``frame_intrinsics``: the intrinsics written per frame instead of once.
 
 Photos, depth and layout maps are transformed alike (depth and layout by nearest
@@ -54,7 +57,8 @@ from griha.io.upright import turn_frame
 __all__ = ["VARIANTS", "write_variant"]
 
 VARIANTS = ("sideways", "portrait", "wide", "double", "phone", "jpeg", "no_floor_y",
-            "frame_intrinsics")
+            "depth_quarter", "frame_intrinsics")
+DEPTH_STEP = 4  # the ``depth_quarter`` variant's: every fourth pixel of each row and column
 JPEG_QUALITY = 70  # the ``jpeg`` variant's
 
 Raster = Callable[[NDArray, bool], NDArray]  # (array, is_label_or_depth) -> array
@@ -129,21 +133,29 @@ def write_variant(src: str | Path, dst: str | Path, variant: str) -> Path:
             K2, raster, box = _scale(K, max(1, round(4000 / K.width)))
         else:
             K2, raster, box = K, (lambda a, nearest: a), (lambda b: tuple(b))
-        image = _write_rasters(cap, f, dst, raster, jpeg=variant == "jpeg")
+        image = _write_rasters(
+            cap, f, dst, raster, jpeg=variant == "jpeg",
+            depth_raster=(lambda a: np.ascontiguousarray(
+                a[DEPTH_STEP // 2::DEPTH_STEP, DEPTH_STEP // 2::DEPTH_STEP]))
+            if variant == "depth_quarter" else None)
         doors = None if f.doors is None else tuple(
             b2 for b2 in (box(b) for b in f.doors) if b2 is not None)
         frames.append(replace(f, image=image, intrinsics=K2, doors=doors,
                               own_intrinsics=f.own_intrinsics or variant == "frame_intrinsics"))
     first = frames[0].intrinsics if frames else K0
     new = Capture(root=dst, intrinsics=first if variant != "frame_intrinsics" else K0,
-                  frames=frames, floor_y=None if variant == "no_floor_y" else cap.floor_y,
+                  frames=frames,
+                  floor_y=None if variant in ("no_floor_y", "depth_quarter") else cap.floor_y,
                   device_model=cap.device_model, extra=dict(cap.extra))
     write_capture(new, dst)
     return dst
 
 
-def _write_rasters(cap: Capture, f: Frame, dst: Path, raster: Raster, jpeg: bool = False) -> str:
+def _write_rasters(cap: Capture, f: Frame, dst: Path, raster: Raster, jpeg: bool = False,
+                   depth_raster: Callable[[NDArray], NDArray] | None = None) -> str:
     """Write the frame's photo (PNG, or JPEG of :data:`JPEG_QUALITY`), depth and layout.
+
+    ``depth_raster``, when given, is applied to the depth after ``raster``.
 
     Returns:
         The photo's path relative to ``dst``.
@@ -159,7 +171,8 @@ def _write_rasters(cap: Capture, f: Frame, dst: Path, raster: Raster, jpeg: bool
     Image.fromarray(raster(cap.load_image(f), False)).save(
         target(image), **({"quality": JPEG_QUALITY} if jpeg else {}))
     if f.depth is not None:
-        write_depth_png(target(f.depth), raster(cap.load_depth(f), True))
+        depth = raster(cap.load_depth(f), True)
+        write_depth_png(target(f.depth), depth if depth_raster is None else depth_raster(depth))
     if f.layout is not None:
         write_layout_png(target(f.layout), raster(read_layout_png(cap.path(f.layout)), True))
     return image

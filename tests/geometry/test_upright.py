@@ -139,7 +139,10 @@ def test_variants_are_valid_and_see_the_world_where_the_source_does(fixture_capt
     out = write_variant(fixture_capture, tmp_path / variant, variant)
     src, var = read_capture(fixture_capture), read_capture(out)
     assert (out / "ground_truth.json").is_file()
-    assert (var.floor_y is None) == (variant == "no_floor_y")
+    assert (var.floor_y is None) == (variant in ("no_floor_y", "depth_quarter"))
+    if variant == "depth_quarter":  # the file at a quarter of the size, read at the image's
+        assert read_depth_png(out / var.frames[0].depth).shape == (30, 40)
+        assert var.load_depth(var.frames[0]).shape == (120, 160)
     f, g = src.frames[0], var.frames[0]
     lab, lab2 = src.load_layout(f), var.load_layout(g)
     assert lab2.shape == (g.intrinsics.height, g.intrinsics.width)
@@ -155,7 +158,7 @@ def test_variants_are_valid_and_see_the_world_where_the_source_does(fixture_capt
         assert lab2[uv[1], uv[0]] == lab[70, 40]
     assert var.frames[0].own_intrinsics == (variant == "frame_intrinsics")
     assert g.image.endswith(".jpg" if variant == "jpeg" else ".png")
-    if variant in ("jpeg", "no_floor_y", "frame_intrinsics"):  # the same pixels, near enough
+    if variant in ("jpeg", "no_floor_y", "depth_quarter", "frame_intrinsics"):  # near enough
         diff = np.abs(var.load_image(g).astype(int) - src.load_image(f))
         assert 0 < diff.mean() < 3 if variant == "jpeg" else diff.max() == 0
     with pytest.raises(FileExistsError):
