@@ -7,9 +7,9 @@ Each capture (the first ``--limit`` of each preset's split) is rewritten as ever
 :mod:`griha.io.variants` (sideways sensor images, upright 3:4 and 16:9 crops, double
 resolution, 12 MP phone resolution (about 3 minutes per capture: writing its PNGs and
 planning them), the photos JPEG-compressed at quality 70, no ``floor_y``, no ``floor_y``
-with depth files at a quarter of the resolution, per-frame intrinsics) into a temporary folder, and planned
-with the bundled models (``make_plan`` defaults: layout, doors and, where needed, depth from
-the networks) and with oracle layout and depth (the geometry alone), as well as unchanged
+with depth files at a quarter of the resolution, per-frame intrinsics) into a temporary
+folder, and planned with the bundled models (``make_plan`` defaults: layout, doors and depth
+from the networks) and with oracle layout and depth (the geometry alone), as well as unchanged
 (``as_stored``). Writes per-capture rows to ``<out>.csv`` and the mean area and aspect MAPE
 per variant and input to ``<out>.md``.
 """
@@ -94,8 +94,9 @@ def main(argv: list[str] | None = None) -> int:
         f"Commit: `{git_commit()}`; {time.time() - t0:.0f} s. Captures: the first "
         f"{args.limit} of `{args.roots}/<preset>/{args.split}` per preset "
         f"({', '.join(args.presets)}), each rewritten by `griha.io.variants`. `model`: "
-        f"`make_plan` with the {which}bundled networks (layout, doors, depth); `oracle`: the capture's layout and depth files (turned or "
-        "cropped with the photos). Mean over captures of the contract's area and aspect MAPE (%). "
+        f"`make_plan` with the {which}bundled networks (layout, doors, depth); `oracle`: the "
+        "capture's layout and depth files (turned or cropped with the photos). Mean over "
+        "captures of the contract's area and aspect MAPE (%). "
         + describe(sorted({str(j[1]) for j in jobs})),
         "",
         "| variant | image size | inputs | captures | area MAPE % | aspect MAPE % | "
