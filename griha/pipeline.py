@@ -339,7 +339,13 @@ class PlanOptions:
             reported: test split (5 per preset) 3.59 / 4.74 / 4.96 against 3.88 / 4.41 / 4.83
             %, benchmark floors (Table 3) 5.70 / 5.15 / 7.46 against 5.81 / 6.18 / 7.14 %, the
             6 captures of ``eval/capture_variants.py`` as stored 4.20 against 3.89 %. True
-            layouts give one segment per wall label, so nothing changes with them.
+            layouts give one segment per wall label, so nothing changes with them. A number
+            ``w`` in [0, 1] moves the mean ``w`` of the way to the outer run; rechecked with
+            today's pipeline (2026-12-22; ``--variant mean:wall_photo_offset=mean --variant
+            o50:wall_photo_offset=0.5``, ``/tmp`` one-offs), outer / mean / 0.5: selection set
+            3.90 / 4.08 / 3.99, 3.74 / 3.80 / 3.71, 5.00 / 5.53 / 5.15 %; held-out floors
+            3.89 / 4.51 / 4.17, 4.79 / 3.68 / 4.07, 7.41 / 7.83 / 7.55 % (offices' rooms too
+            large there by +2.8 % with outer, +0.9 % with mean): outer stays.
         wall_range_power: floor-plane: a wall's photos weigh ``(1 + r^2)^(-p/2)`` by their
             distance ``r`` from it (:func:`~griha.geometry.walls.fit_room_rectangle`'s
             ``range_power``; 0, the default: equally). Selection set (35 captures per preset,
@@ -653,7 +659,7 @@ class PlanOptions:
     notch_corner_gap: float = 1.0
     corner_ray_sd: float = 0.01
     corner_wall_sd: float = 0.05
-    wall_photo_offset: Literal["mean", "outer"] = "outer"
+    wall_photo_offset: Literal["mean", "outer"] | float = "outer"
     wall_range_power: float = 0.0
     floor_range_power: float = 0.0
     layout_type_fit: float | None = None

@@ -204,7 +204,7 @@ def fit_room_rectangle(
     corner_adjust: bool = False,
     wall_sd: float = 0.05,
     ray_sd: float = 0.01,
-    photo_offset: Literal["mean", "outer"] = "mean",
+    photo_offset: Literal["mean", "outer"] | float = "mean",
     range_power: float = 0.0,
     cameras: ArrayLike | None = None,
     camera_margin: float = 0.3,
@@ -252,7 +252,8 @@ def fit_room_rectangle(
             ``"mean"``, their offsets' mean; ``"outer"``, the offset farthest from the room's
             cameras. A wall's foot is the farthest boundary a photo sees on that side:
             furniture along the wall only adds runs in front of it (a learned boundary that
-            stops at a desk), never behind.
+            stops at a desk), never behind. A number ``w`` in [0, 1]: the mean moved ``w`` of
+            the way to the outer run (0 is ``"mean"``, 1 ``"outer"``).
         range_power: the photos' offsets are averaged with weights ``(1 + r^2)^(-p/2)``,
             ``r`` (metres) the distance from the photo's camera to its segment's points (the
             median point; with ``"mean"`` the mean over its segments): a boundary pixel's
@@ -271,8 +272,16 @@ def fit_room_rectangle(
     Raises:
         RoomFitError: when a side of the room has no wall (the message names it).
     """
-    if photo_offset not in ("mean", "outer"):
-        raise ValueError(f"photo_offset: expected 'mean' or 'outer', got {photo_offset!r}")
+    if isinstance(photo_offset, str):
+        if photo_offset not in ("mean", "outer"):
+            raise ValueError(f"photo_offset: expected 'mean', 'outer' or a number in [0, 1], "
+                             f"got {photo_offset!r}")
+        outer_share = 1.0 if photo_offset == "outer" else 0.0
+    elif isinstance(photo_offset, (int, float)) and 0.0 <= photo_offset <= 1.0:
+        outer_share = float(photo_offset)
+    else:
+        raise ValueError(f"photo_offset: expected 'mean', 'outer' or a number in [0, 1], "
+                         f"got {photo_offset!r}")
     if not np.isfinite(range_power) or range_power < 0:
         raise ValueError(f"range_power: expected a number >= 0, got {range_power!r}")
     if not segments:
@@ -338,13 +347,13 @@ def fit_room_rectangle(
             for k in g:
                 r_k = float(np.linalg.norm(np.median(segs[k].points, axis=0) - segs[k].camera))
                 per_frame.setdefault(segs[k].frame, []).append((float(offs[k]), r_k))
-            if photo_offset == "outer":
-                pick = [(max if side > 0 else min)(v, key=lambda t: t[0])
-                        for v in per_frame.values()]
-                vals = np.array([t[0] for t in pick])
+            pick = [(max if side > 0 else min)(v, key=lambda t: t[0])
+                    for v in per_frame.values()]
+            mean_vals = np.array([np.mean([t[0] for t in v]) for v in per_frame.values()])
+            vals = (1.0 - outer_share) * mean_vals + outer_share * np.array([t[0] for t in pick])
+            if outer_share == 1.0:
                 ranges = np.array([t[1] for t in pick])
             else:
-                vals = np.array([np.mean([t[0] for t in v]) for v in per_frame.values()])
                 ranges = np.array([np.mean([t[1] for t in v]) for v in per_frame.values()])
             off = _robust_offset(vals, (1.0 + ranges**2) ** (-0.5 * range_power))
             wsegs = [segs[k] for k in g]

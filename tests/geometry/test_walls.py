@@ -78,13 +78,17 @@ def test_a_photo_with_a_run_in_front_of_its_wall_counts_its_outer_run(support):
     outer = fit_room_rectangle(segs + [desk], 0.0, support=support, photo_offset="outer")
     assert mean.polygon[:, 0].max() == pytest.approx((3.95 + 4.0) / 2)  # f0: (3.9 + 4) / 2
     assert outer.polygon[:, 0].max() == pytest.approx(4.0)
+    # a quarter of the way from f0's mean (3.95) to its outer run (4.0): 3.9625; with f1's 4.0
+    quarter = fit_room_rectangle(segs + [desk], 0.0, support=support, photo_offset=0.25)
+    assert quarter.polygon[:, 0].max() == pytest.approx((3.9625 + 4.0) / 2)
     # on the left (side -1) the outer run is the smaller offset
     segs = _segments()
     desk = segment_from_points("f2", 9, _wall((0.2, 2.5), (0.2, 1.5)), np.array([2.0, 1.5]))
     outer = fit_room_rectangle(segs + [desk], 0.0, support=support, photo_offset="outer")
     assert outer.polygon[:, 0].min() == pytest.approx(0.0)
-    with pytest.raises(ValueError, match="photo_offset"):
-        fit_room_rectangle(segs, 0.0, photo_offset="median")
+    for bad in ("median", 1.5, -0.1):
+        with pytest.raises(ValueError, match="photo_offset"):
+            fit_room_rectangle(segs, 0.0, photo_offset=bad)
 
 
 def test_rotated_frame():
