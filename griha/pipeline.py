@@ -420,7 +420,15 @@ class PlanOptions:
             room's own corner photos' cameras when any of them stood outside it (a side that
             no wall segment supports, placed from stray evidence; see
             :func:`~griha.geometry.walls.fit_room_rectangle`'s ``cameras``), with a warning.
-            A corner photo is taken from inside its room. 0: off.
+            A corner photo is taken from inside its room. 0: off. It never moved a wall on
+            the synthetic rectangular floors (Table 3, held-out, selection set: the same to
+            the digit); on the L floors of the benchmark seeds (``python eval/tables.py -m
+            dataset=classrooms,offices,labs method=floorplane inputs=model
+            l_shaped=0.5,1.0 cache_dir=data/generated/lshaped``; an L room's rectangle fitted
+            to one leg's inner wall leaves the other leg's cameras outside) area MAPE at P =
+            0.5 / 1 from 5.05 / 4.67, 7.95 / 12.57, 9.12 / 9.37 % (0) to 5.05 / 3.45, 7.40 /
+            10.24, 7.74 / 6.24 % (classrooms / offices / labs); the Structured3D floor's
+            10-corner living room no longer a 0.4 m sliver (``eval/real_layout.py``).
         upright: turn photos stored sideways or upside down (by their pose's gravity; a phone
             held in portrait whose app stores the sensor's landscape image and pose) upright
             before the networks and the boundary extraction see them (see
