@@ -420,9 +420,10 @@ class PlanOptions:
             room's own corner photos' cameras when any of them stood outside it (a side that
             no wall segment supports, placed from stray evidence; see
             :func:`~griha.geometry.walls.fit_room_rectangle`'s ``cameras``), with a warning.
-            A corner photo is taken from inside its room. 0: off. It never moved a wall on
-            the synthetic rectangular floors (Table 3, held-out, selection set: the same to
-            the digit); on the L floors of the benchmark seeds (``python eval/tables.py -m
+            A corner photo is taken from inside its room. 0: off. On the synthetic
+            rectangular floors it moved walls in one benchmark classroom floor (Table 3, 15
+            floors: classrooms 5.67 -> 5.41 % area; the 5-floor rows, the held-out floors
+            and the selection set the same to the digit); on the L floors of the benchmark seeds (``python eval/tables.py -m
             dataset=classrooms,offices,labs method=floorplane inputs=model
             l_shaped=0.5,1.0 cache_dir=data/generated/lshaped``; an L room's rectangle fitted
             to one leg's inner wall leaves the other leg's cameras outside) area MAPE at P =
