@@ -421,11 +421,12 @@ class PlanOptions:
             no wall segment supports, placed from stray evidence; see
             :func:`~griha.geometry.walls.fit_room_rectangle`'s ``cameras``), with a warning.
             A corner photo is taken from inside its room. 0: off. On the synthetic
-            rectangular floors it moved walls in one benchmark classroom floor (Table 3, 15
-            floors: classrooms 5.67 -> 5.41 % area; the 5-floor rows, the held-out floors
-            and the selection set the same to the digit); on the L floors of the benchmark seeds (``python eval/tables.py -m
-            dataset=classrooms,offices,labs method=floorplane inputs=model
-            l_shaped=0.5,1.0 cache_dir=data/generated/lshaped``; an L room's rectangle fitted
+            rectangular floors it moved walls only in classrooms of the 15-floor benchmark
+            (Table 3: 5.67 -> 5.41 % area; the 5-floor rows, the held-out floors and the
+            selection set the same to the digit); on the L floors of the benchmark seeds
+            (``python eval/tables.py -m dataset=classrooms,offices,labs method=floorplane
+            inputs=model l_shaped=0.5,1.0 cache_dir=data/generated/lshaped``; an L room's
+            rectangle fitted
             to one leg's inner wall leaves the other leg's cameras outside) area MAPE at P =
             0.5 / 1 from 5.05 / 4.67, 7.95 / 12.57, 9.12 / 9.37 % (0) to 5.05 / 3.45, 7.40 /
             10.24, 7.74 / 6.24 % (classrooms / offices / labs); the Structured3D floor's
