@@ -1983,7 +1983,7 @@ def solve_rooms(
                                          "estimated"}.get(
                                    notch.seen, "one inner wall seen, the other edge estimated"))
                 rep.segments = segs
-                rep.warnings.extend(fit.warnings)
+                rep.warnings.extend(f"room {room!r}: {w}" for w in fit.warnings)
             else:
                 corners = [o.corner.corner for o in room_obs if o.corner is not None]
                 rep.frames = [o.frame.id for o in room_obs if o.corner is not None]

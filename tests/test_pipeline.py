@@ -194,7 +194,9 @@ def test_true_layouts_with_one_wall_foot_unseen_still_solve_the_room(square, tmp
     assert any("no wall found on the bottom" in w and "filled in" in w for w in room.warnings)
     # the bottom side is placed where the photos' corner rays (exact here) meet the side walls
     assert res.plan.room("room").area == pytest.approx(12.0, rel=0.01)
-    assert any("corners on the neighbouring walls" in w for w in room.warnings)
+    # the fit's own messages name the room (the report lists every room's warnings together)
+    assert any(w.startswith("room 'room': bottom side: no wall segment; placed where")
+               for w in room.warnings)
 
 
 def test_ablation_switches_change_the_steps(lshape):
