@@ -702,17 +702,13 @@ class PlanOptions:
         if v is not None and not (isinstance(v, int) and not isinstance(v, bool) and v >= 0):
             raise ValueError("PlanOptions.notch_widen: expected a whole number of photos >= 0 "
                              f"or None, got {v!r}")
-        v = self.floor_depth_sigma
-        if v is not None and not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
-            raise ValueError("PlanOptions.floor_depth_sigma: expected metres >= 0 or None, "
-                             f"got {v!r}")
-        v = self.floor_depth_bias
-        if v is not None and not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
-            raise ValueError("PlanOptions.floor_depth_bias: expected metres >= 0 or None, "
-                             f"got {v!r}")
-        v = self.camera_margin
-        if not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
-            raise ValueError(f"PlanOptions.camera_margin: expected metres >= 0, got {v!r}")
+        for name, none_ok in (("floor_depth_sigma", True), ("floor_depth_bias", True),
+                              ("camera_margin", False)):
+            v = getattr(self, name)
+            if (v is not None or not none_ok) and not (
+                    isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
+                raise ValueError(f"PlanOptions.{name}: expected metres >= 0"
+                                 f"{' or None' if none_ok else ''}, got {v!r}")
         v = self.ceiling_depth_tolerance
         if not (isinstance(v, (int, float)) and 0 < v < 1):
             raise ValueError("PlanOptions.ceiling_depth_tolerance: expected a number in (0, 1), "

@@ -423,12 +423,11 @@ def _contain_cameras(walls: dict[tuple[int, int], Wall], cams_m: NDArray[np.floa
     ``walls`` ((axis, side) -> :class:`Wall`, Manhattan frame) is updated in place;
     ``cams_m`` (N, 2) Manhattan-frame metres. Returns the warnings.
     """
-    cams_m = np.asarray(cams_m, dtype=np.float64).reshape(-1, 2)
     cams_m = cams_m[np.all(np.isfinite(cams_m), axis=1)]
-    out = []
+    out: list[str] = []
+    if not len(cams_m):
+        return out
     for (ax, side), wall in walls.items():
-        if not len(cams_m):
-            break
         far = float((cams_m[:, 1 - ax] * side).max())  # the farthest camera towards the wall
         if far > wall.offset * side:
             new = side * (far + margin)

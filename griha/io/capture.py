@@ -498,8 +498,14 @@ DEPTH_ASPECT_TOLERANCE = 0.01  # a depth file's aspect ratio against the image's
 
 
 def _check_raster(
-    errors: ErrorCollector, path: str, full: Path, K: Intrinsics, dtype: type, what: str
+    errors: ErrorCollector, path: str, full: Path, K: Intrinsics, dtype: type, what: str,
+    *, other_size: bool = False,
 ) -> None:
+    """Check that ``full`` is a single-channel ``dtype`` PNG of the image's size.
+
+    ``other_size``: any size with the image's aspect ratio (within
+    :data:`DEPTH_ASPECT_TOLERANCE`) is valid too.
+    """
     import cv2
 
     arr = (_read_label_raster(full) if dtype is np.uint8
@@ -517,10 +523,10 @@ def _check_raster(
     h, w = arr.shape
     if (w, h) == (K.width, K.height):
         return
-    if dtype is np.uint16 and abs(w * K.height / (h * K.width) - 1.0) <= DEPTH_ASPECT_TOLERANCE:
-        return  # depth of the photo's view at another resolution (a phone's depth API's)
+    if other_size and abs(w * K.height / (h * K.width) - 1.0) <= DEPTH_ASPECT_TOLERANCE:
+        return  # the photo's view at another resolution (a phone's depth API's)
     errors.add(path, f"expected size {K.width}x{K.height} (intrinsics)"
-               + (" or a depth map of the same aspect ratio" if dtype is np.uint16 else "")
+               + (" or a depth map of the same aspect ratio" if other_size else "")
                + f", got {w}x{h}")
 
 
@@ -626,7 +632,8 @@ def _parse(data: Any, root: Path, errors: ErrorCollector, check_files: bool) -> 
                 if key == "image":
                     _check_image(errors, f"{p}.image", full, fK)
                 elif key == "depth":
-                    _check_raster(errors, f"{p}.depth", full, fK, np.uint16, "millimetres")
+                    _check_raster(errors, f"{p}.depth", full, fK, np.uint16, "millimetres",
+                                  other_size=True)
                 else:
                     _check_raster(errors, f"{p}.layout", full, fK, np.uint8, "layout labels")
         doors = None
