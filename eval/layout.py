@@ -114,6 +114,9 @@ def summarise(rows: list[dict]) -> dict[str, float]:
             if typed else float("nan")
         ),
         "boundary_pixel_error_pct": mean("boundary_pixel_error"),
+        "typed_frames": len(typed),
+        "typed_corner_error_pct": (100 * float(np.mean([r["corner_error"] for r in typed]))
+                                   if typed else float("nan")),
         "floor_abs_px": _column_mean(rows, "floor_abs_px", "floor_columns"),
         "floor_below_pct": 100 * _column_mean(rows, "floor_below_share", "floor_columns"),
         "ceiling_abs_px": _column_mean(rows, "ceiling_abs_px", "ceiling_columns"),
@@ -194,17 +197,20 @@ def main() -> int:
         f"Commit: `{commit}`. {describe(sorted(folders))}",
         "",
         "Errors in percent (LSUN toolkit definitions, `griha.metrics.layout`); room-type "
-        "accuracy over frames whose true layout LSUN can express.",
+        "accuracy, and the corner error once more, over the frames whose true layout LSUN "
+        "can express (the toolkit charges a frame showing four walls a third of the "
+        "diagonal per keypoint that no template places).",
         "",
         "| model | preset | frames | corner error % | pixel error % | room-type acc. % "
-        "| boundary pixel error % |",
-        "| --- | --- | ---: | ---: | ---: | ---: | ---: |",
+        "| boundary pixel error % | LSUN-type frames | their corner error % |",
+        "| --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |",
     ]
     for r in table:
         lines.append(f"| {r['model']} | {r['preset']} | {r['frames']} "
                      f"| {r['corner_error_pct']:.2f} | {r['pixel_error_pct']:.2f} "
                      f"| {r['room_type_acc_pct']:.1f} "
-                     f"| {r['boundary_pixel_error_pct']:.2f} |")  # fmt: skip
+                     f"| {r['boundary_pixel_error_pct']:.2f} | {r['typed_frames']} "
+                     f"| {r['typed_corner_error_pct']:.2f} |")  # fmt: skip
     lines += [
         "",
         "Wall-floor and wall-ceiling boundaries per image column at the photo's size "

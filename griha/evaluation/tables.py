@@ -139,7 +139,12 @@ def table1(results: Path) -> str | None:
 
 
 def table2(results: Path) -> str | None:
-    """Layout: mean LSUN corner / pixel error and room-type accuracy per preset (RGB model)."""
+    """Layout: mean LSUN corner / pixel error and room-type accuracy per preset (RGB model).
+
+    Also the errors over the photos whose true layout is one of LSUN's 11 room types (a
+    door photo that shows four walls is not): the toolkit's corner error charges such a
+    photo a third of the diagonal per keypoint that no template can place.
+    """
     rows = [r for r in _read_csv(results / "layout_synth.csv") if r.get("model", "rgb") == "rgb"]
     if not rows:
         return None
@@ -151,11 +156,11 @@ def table2(results: Path) -> str | None:
         typed = [r for r in sub if int(r["true_room_type"]) >= 0]
         acc = 100.0 * sum(r["true_room_type"] == r["pred_room_type"] for r in typed) / max(
             len(typed), 1)
-        body.append([preset, len(sub),
-                     100.0 * sum(float(r["corner_error"]) for r in sub) / len(sub),
-                     100.0 * sum(float(r["pixel_error"]) for r in sub) / len(sub), acc])
-    return _md_table(["preset", "photos", "corner error %", "pixel error %", "room type acc. %"],
-                     body)
+        mean = lambda key, rs: 100.0 * sum(float(r[key]) for r in rs) / max(len(rs), 1)  # noqa: E731
+        body.append([preset, len(sub), mean("corner_error", sub), mean("pixel_error", sub), acc,
+                     len(typed), mean("corner_error", typed), mean("pixel_error", typed)])
+    return _md_table(["preset", "photos", "corner error %", "pixel error %", "room type acc. %",
+                      "LSUN-type photos", "their corner error %", "their pixel error %"], body)
 
 
 def _csv_table(path: Path, columns: list[str] | None = None) -> str | None:

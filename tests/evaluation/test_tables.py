@@ -103,3 +103,19 @@ def test_real_layout_table_comes_from_its_file(tmp_path):
     text = render_all(results, commit="abc123")
     section = text.split("### A real floor layout")[1].split("###")[0]
     assert "| oracle | all |" in section and "# header" not in section
+
+
+def test_table2_also_scores_the_lsun_type_photos_alone(tmp_path):
+    from griha.evaluation.tables import table2
+
+    cols = "capture,frame,kind,true_room_type,pred_room_type,pixel_error,corner_error,model,preset"
+    rows = ["c,f0,corner,4,4,0.02,0.01,rgb,labs",  # hand-worked means below
+            "c,f1,corner,5,4,0.04,0.05,rgb,labs",
+            "c,f2,door,-1,10,0.06,0.333333,rgb,labs",  # four walls: no LSUN type
+            "c,f3,corner,4,4,0.5,0.5,lines,labs"]  # another model: not in the table
+    (tmp_path / "layout_synth.csv").write_text("\n".join([cols, *rows]) + "\n")
+    text = table2(tmp_path)
+    assert "LSUN-type photos" in text.splitlines()[0]
+    # all 3 rgb photos: corner (1 + 5 + 33.33) / 3, pixel (2 + 4 + 6) / 3; type accuracy 1 of
+    # the 2 typed photos; the typed ones alone: corner (1 + 5) / 2, pixel (2 + 4) / 2
+    assert "| labs | 3 | 13.11 | 4.00 | 50.00 | 2 | 3.00 | 3.00 |" in text
