@@ -262,14 +262,43 @@ class LayoutCorners:
     kinds: NDArray[np.int64]
 
 
+def _absorb_slivers(lab: NDArray[np.int32], min_area: float) -> NDArray[np.int32]:
+    """The label map with every surface below ``min_area`` of the image given to its neighbours.
+
+    Each pixel of such a sliver takes the label of the nearest pixel of a kept surface
+    (unknown pixels are neither kept nor filled); a map of slivers alone is returned as is.
+
+    >>> lab = np.array([[2, 3, 3, 3], [3, 3, 3, 3], [3, 3, 4, 4], [1, 1, 1, 1]], np.int32)
+    >>> _absorb_slivers(lab, 0.1)
+    array([[3, 3, 3, 3],
+           [3, 3, 3, 3],
+           [3, 3, 4, 4],
+           [1, 1, 1, 1]], dtype=int32)
+    """
+    counts = np.bincount(lab.ravel())
+    sliver = (counts > 0) & (counts < min_area * lab.size)
+    sliver[UNKNOWN] = False
+    drop = sliver[lab]
+    keep = ~drop & (lab != UNKNOWN)
+    if not drop.any() or not keep.any():
+        return lab
+    _, (rows, cols) = ndimage.distance_transform_edt(~keep, return_indices=True)
+    out = lab.copy()
+    out[drop] = lab[rows[drop], cols[drop]]
+    return out
+
+
 def layout_corners(
     labels: NDArray[np.integer], min_area: float = 0.002, merge_px: float = 3.0
 ) -> LayoutCorners:
     """LSUN keypoints of a contract label map: wall junctions and boundary ends at the border.
 
-    Surfaces below ``min_area`` of the image are treated as unknown first, so a sliver of a
-    wall does not add keypoints. Junctions are the centroids of connected groups of 2x2 pixel
-    windows that hold two different walls and the floor (or the ceiling). Edge ends are the
+    Surfaces below ``min_area`` of the image are first given to the nearest surface that is
+    kept (:func:`_absorb_slivers`), so a sliver adds no keypoints and takes none away: a
+    ceiling sliver above a two-wall corner leaves the wall-wall line running to the top
+    border, one keypoint, as LSUN's template of that room type has it. Junctions are the
+    centroids of connected groups of 2x2 pixel windows that hold two different walls and the
+    floor (or the ceiling). Edge ends are the
     label changes along the image border (clockwise walk), merged within ``merge_px``.
 
     Args:
@@ -280,11 +309,8 @@ def layout_corners(
     Returns:
         The keypoints, sorted by kind then ``u``.
     """
-    lab = _check_labels(labels).copy()
+    lab = _absorb_slivers(_check_labels(labels), min_area)
     h, w = lab.shape
-    counts = np.bincount(lab.ravel())
-    for s in np.nonzero((counts > 0) & (counts < min_area * lab.size))[0]:
-        lab[lab == s] = UNKNOWN
     pts: list[tuple[float, float]] = []
     kinds: list[int] = []
 

@@ -48,6 +48,25 @@ def test_two_wall_corners_and_type():
     assert room_type(lab) == 5
 
 
+def test_a_ceiling_sliver_leaves_the_wall_wall_line_its_top_end():
+    # 40x40, walls split at column 19|20, floor rows 30-39; a ceiling sliver of 2 pixels
+    # (0.125 % < min_area) at the top of the wall-wall line, as a rendered corner shows it.
+    lab = np.zeros((40, 40), np.uint8)
+    lab[:, :20] = 3
+    lab[:, 20:] = 4
+    lab[30:] = 1
+    lab[0, 19:21] = 2
+    assert room_type(lab) == 4  # two walls and the floor: 4 keypoints in LSUN's template
+    c = layout_corners(lab)
+    got = {(CORNER_KINDS[k], float(u), float(v))
+           for (u, v), k in zip(c.points, c.kinds, strict=True)}
+    # The sliver's pixels join the wall nearest to each (the wall-wall line runs through to
+    # the top border, between columns 19 and 20), instead of leaving a hole that took the
+    # line's top end away.
+    assert got == {("floor_junction", 19.5, 29.5), ("floor_edge_end", 0.0, 29.5),
+                   ("floor_edge_end", 39.0, 29.5), ("wall_edge_top", 19.5, 0.0)}
+
+
 def test_boundary_lines_hand_made():
     lab = two_wall_room()
     lines = boundary_lines(lab)
