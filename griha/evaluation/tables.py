@@ -274,7 +274,10 @@ def render_all(results_dir: str | Path, commit: str) -> str:
                  "split as today's renderer draws it; the RGB + line-map ablation and the bundled "
                  "network's rows on the earlier renders are in "
                  "`results/layout_synth_earlier_renders.md`. LSUN pixel error and corner error "
-                 "(% of the image diagonal), means over photos.\n")
+                 "(% of the image diagonal), means over photos; the last three columns again "
+                 "over the photos whose true layout is one of LSUN's room types (a door photo "
+                 "that shows four walls is not: the toolkit's corner error charges it a third "
+                 "of the diagonal per keypoint that no template places).\n")
     parts.append(t2 or "_not run yet_")
     parts.append("\nQuoted from the paper: pixel error 3.38–4.15 %, corner error 1.04–1.30 %.")
 
