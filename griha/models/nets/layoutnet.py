@@ -71,6 +71,11 @@ class LayoutNet(nn.Module):
     ) -> None:
         super().__init__()
         widths = [max(1, round(w * width_mult)) for w in BASE_WIDTHS]
+        #: the constructor's arguments (a copy of the network is ``LayoutNet(**config)``)
+        self.config = {"in_channels": in_channels, "width_mult": width_mult,
+                       "n_corners": n_corners, "n_room_types": n_room_types,
+                       "head_pool": head_pool, "head_hidden": head_hidden, "dropout": dropout,
+                       "norm": norm}
         self.in_channels = in_channels
         self.widths = widths
         self.encoder = nn.ModuleList()
