@@ -104,7 +104,7 @@ def evaluate(predictor, captures, limit: int | None = None) -> list[dict]:
 def summarise(rows: list[dict]) -> dict[str, float]:
     """Mean errors (percent) and room-type accuracy (percent) of per-frame rows."""
     typed = [r for r in rows if r["true_room_type"] >= 0]
-    mean = lambda key: 100 * float(np.mean([r[key] for r in rows]))  # noqa: E731
+    mean = lambda key, rs=rows: 100 * float(np.mean([r[key] for r in rs]))  # noqa: E731
     return {
         "frames": len(rows),
         "pixel_error_pct": mean("pixel_error"),
@@ -115,8 +115,7 @@ def summarise(rows: list[dict]) -> dict[str, float]:
         ),
         "boundary_pixel_error_pct": mean("boundary_pixel_error"),
         "typed_frames": len(typed),
-        "typed_corner_error_pct": (100 * float(np.mean([r["corner_error"] for r in typed]))
-                                   if typed else float("nan")),
+        "typed_corner_error_pct": mean("corner_error", typed) if typed else float("nan"),
         "floor_abs_px": _column_mean(rows, "floor_abs_px", "floor_columns"),
         "floor_below_pct": 100 * _column_mean(rows, "floor_below_share", "floor_columns"),
         "ceiling_abs_px": _column_mean(rows, "ceiling_abs_px", "ceiling_columns"),

@@ -35,7 +35,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         pred = LayoutPredictor.from_weights(args.weights)
-        wide = widen_layoutnet(pred.net.float(), args.factor, args.noise, args.seed)
+        wide = widen_layoutnet(pred.net, args.factor, args.noise, args.seed)
     except (ModelUnavailableError, ValueError) as exc:
         print(f"train/widen_layout.py: {exc}", file=sys.stderr)
         return 2

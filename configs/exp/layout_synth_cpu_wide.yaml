@@ -10,7 +10,7 @@ defaults:
 
 task: layout_synth_cpu_wide
 model:
-  init_weights: outputs/layout/wide_init/layout.pt
+  init_weights: ${paths.root_dir}/outputs/layout/wide_init/layout.pt
   net:
     width_mult: 0.25
 trainer:

@@ -298,8 +298,8 @@ def layout_corners(
     ceiling sliver above a two-wall corner leaves the wall-wall line running to the top
     border, one keypoint, as LSUN's template of that room type has it. Junctions are the
     centroids of connected groups of 2x2 pixel windows that hold two different walls and the
-    floor (or the ceiling). Edge ends are the
-    label changes along the image border (clockwise walk), merged within ``merge_px``.
+    floor (or the ceiling). Edge ends are the label changes along the image border
+    (clockwise walk), merged within ``merge_px``.
 
     Args:
         labels: (H, W) contract label map.

@@ -148,6 +148,7 @@ def table2(results: Path) -> str | None:
     rows = [r for r in _read_csv(results / "layout_synth.csv") if r.get("model", "rgb") == "rgb"]
     if not rows:
         return None
+    mean = lambda key, rs: 100.0 * sum(float(r[key]) for r in rs) / max(len(rs), 1)  # noqa: E731
     body = []
     for preset in PRESETS:
         sub = [r for r in rows if r["preset"] == preset]
@@ -156,7 +157,6 @@ def table2(results: Path) -> str | None:
         typed = [r for r in sub if int(r["true_room_type"]) >= 0]
         acc = 100.0 * sum(r["true_room_type"] == r["pred_room_type"] for r in typed) / max(
             len(typed), 1)
-        mean = lambda key, rs: 100.0 * sum(float(r[key]) for r in rs) / max(len(rs), 1)  # noqa: E731
         body.append([preset, len(sub), mean("corner_error", sub), mean("pixel_error", sub), acc,
                      len(typed), mean("corner_error", typed), mean("pixel_error", typed)])
     return _md_table(["preset", "photos", "corner error %", "pixel error %", "room type acc. %",

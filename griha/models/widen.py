@@ -117,10 +117,7 @@ def widen_layoutnet(net: nn.Module, factor: int = 2, noise: float = 0.0,
         out = _Map.widened(out_widths[k], factor)
         cp(net.boundary_dec[i], wide.boundary_dec[i], b, out)
         cp(net.corner_dec[i], wide.corner_dec[i], c.cat(b), out)
-        b_new = c_new = out
-        if k > 0:
-            b_new, c_new = out.cat(skips[k - 1]), out.cat(skips[k - 1])
-        b, c = b_new, c_new
+        b = c = out.cat(skips[k - 1]) if k > 0 else out
     _copy_conv(net.boundary_out, wide.boundary_out, b, _Map.same(3), 0.0, gen)
     _copy_conv(net.corner_out, wide.corner_out, c.cat(b), _Map.same(net.corner_out.out_channels),
                0.0, gen)
