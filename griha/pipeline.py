@@ -127,7 +127,7 @@ class PipelineError(RuntimeError):
 #: PlanOptions field -> the layout predictor's post-processing attribute it sets.
 _LAYOUT_POST = {"layout_type_fit": "type_fit_weight", "layout_floor_anchor": "floor_anchor",
                 "layout_ceiling_anchor": "ceiling_anchor",
-                "layout_floor_huber_low": "floor_huber_low"}
+                "layout_floor_huber_low": "floor_huber_low", "layout_map_offset": "map_offset"}
 
 
 @dataclass(frozen=True)
@@ -676,6 +676,7 @@ class PlanOptions:
     layout_floor_anchor: float | None = None
     layout_ceiling_anchor: float | None = None
     layout_floor_huber_low: float | None = None
+    layout_map_offset: float | None = None
 
     def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
         """The options with method (and layout source) defaults filled in."""

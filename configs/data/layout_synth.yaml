@@ -16,6 +16,8 @@ boundary_sigma: 1.0      # Gaussian widening of boundary targets, input pixels
 corner_sigma: 2.0        # corner heat-map Gaussian, input pixels
 cache: true              # keep resized photos and label maps in memory
 seed: ${seed}
+label_resize: centre     # label maps resized by centre-aligned nearest ("opencv": INTER_NEAREST,
+                         # half a photo pixel down and right at 2x; how stages 1-11 trained)
 hidden_weight: 0.0       # > 0: extra loss weight of the wall-floor channel where furniture hides
                          # the boundary (needs depth maps: make_layout_data.py --depth)
 augment:

@@ -20,7 +20,7 @@ import torch
 from numpy.typing import NDArray
 from torch.utils.data import DataLoader, Dataset
 
-from griha.data.layout_targets import layout_targets
+from griha.data.layout_targets import layout_targets, resize_labels
 
 __all__ = [
     "IMAGE_MEAN",
@@ -82,6 +82,25 @@ def prepare_input(
     return np.ascontiguousarray(x, dtype=np.float32)
 
 
+LABEL_RESIZES = ("centre", "opencv")
+
+
+def _resize_label_map(labels: NDArray[np.uint8], size: tuple[int, int], how: str
+                      ) -> NDArray[np.uint8]:
+    """(H, W) = ``size`` label map: ``"centre"``, centre-aligned nearest
+    (:func:`~griha.data.layout_targets.resize_labels`); ``"opencv"``, OpenCV's
+    ``INTER_NEAREST``, which moves boundaries half a source pixel down and right at 2x (how
+    layout stages 1-11 were trained)."""
+    import cv2
+
+    if how == "centre":
+        return resize_labels(labels, size)
+    if how == "opencv":
+        return cv2.resize(np.ascontiguousarray(labels), (size[1], size[0]),
+                          interpolation=cv2.INTER_NEAREST)
+    raise ValueError(f"label_resize: expected one of {LABEL_RESIZES}, got {how!r}")
+
+
 @dataclass
 class Augment:
     """Layout-preserving augmentation of a photo and its label map (same size).
@@ -106,6 +125,8 @@ class Augment:
         jpeg: probability of a JPEG re-encoding at a quality uniform in ``jpeg_quality``
             (capture apps compress differently from the renderer of the training photos).
         jpeg_quality: (low, high) JPEG quality.
+        label_resize: how a crop's label map is stretched back, ``"centre"`` or
+            ``"opencv"`` (see :class:`LayoutDataset`).
 
     The last three (off by default) come after the colour changes, in the order a camera
     applies them: optics, sensor, compression.
@@ -123,6 +144,7 @@ class Augment:
     noise: float = 0.0
     jpeg: float = 0.0
     jpeg_quality: tuple[int, int] = (30, 95)
+    label_resize: str = "centre"
 
     def __call__(
         self, image: NDArray[np.uint8], labels: NDArray[np.uint8], rng: np.random.Generator
@@ -141,8 +163,8 @@ class Augment:
             u0, v0 = int(rng.integers(0, w - cw + 1)), int(rng.integers(0, h - ch + 1))
             image = cv2.resize(np.ascontiguousarray(image[v0:v0 + ch, u0:u0 + cw]), (w, h),
                                interpolation=cv2.INTER_LINEAR)
-            labels = cv2.resize(np.ascontiguousarray(labels[v0:v0 + ch, u0:u0 + cw]), (w, h),
-                                interpolation=cv2.INTER_NEAREST)
+            labels = _resize_label_map(labels[v0:v0 + ch, u0:u0 + cw], (h, w),
+                                       self.label_resize)
         if self.rotate_deg > 0:
             angle = rng.uniform(-self.rotate_deg, self.rotate_deg)
             t = np.deg2rad(abs(angle))
@@ -199,6 +221,13 @@ class LayoutDataset(Dataset):
             channel's pixels weigh ``1 + hidden_weight`` in the loss (``boundary_weight`` of
             each item): the hidden boundary the empty-room target asks for, and the false
             edge at the furniture's foot. Frames without a depth map get weight 1.
+        label_resize: how label maps are resized to ``input_size`` (and crops stretched back,
+            :class:`Augment`): ``"centre"``, each pixel takes the label nearest its centre,
+            so that boundaries stay where the photo (resized by area) shows them;
+            ``"opencv"``, OpenCV's ``INTER_NEAREST``, which takes the first source pixel of
+            each block and at 2x puts every boundary of the targets half a photo pixel (a
+            quarter of an input pixel) below and right of the photo's (+0.49 px measured,
+            ``tests/data/test_layout_targets.py``): layout stages 1-11 were trained so.
     """
 
     def __init__(
@@ -214,8 +243,13 @@ class LayoutDataset(Dataset):
         cache: bool = True,
         seed: int = 0,
         hidden_weight: float = 0.0,
+        label_resize: str = "centre",
     ) -> None:
         from griha.io import read_capture
+
+        if label_resize not in LABEL_RESIZES:
+            raise ValueError(f"label_resize: expected one of {LABEL_RESIZES}, got "
+                             f"{label_resize!r}")
 
         self.items = []
         for cap_dir in captures:
@@ -232,6 +266,7 @@ class LayoutDataset(Dataset):
         self.min_area = min_area
         self.seed = seed
         self.hidden_weight = float(hidden_weight)
+        self.label_resize = label_resize
         self._true_poses: dict[Path, dict] = {}
         self.cache: dict[int, tuple[NDArray[np.uint8], NDArray[np.uint8]]] | None = (
             {} if cache else None
@@ -256,7 +291,7 @@ class LayoutDataset(Dataset):
         h, w = self.input_size
         hidden = self._hidden_columns(cap, frame, labels) if self.hidden_weight > 0 else None
         image = cv2.resize(image, (w, h), interpolation=cv2.INTER_AREA)
-        labels = cv2.resize(labels, (w, h), interpolation=cv2.INTER_NEAREST)
+        labels = _resize_label_map(labels, (h, w), self.label_resize)
         if hidden is not None:
             # carried through the geometric augmentation in the label map's top bit
             cols = hidden[((np.arange(w) + 0.5) * len(hidden) / w).astype(int)]
@@ -328,6 +363,7 @@ class LayoutDataModule(L.LightningDataModule):
         cache: see :class:`LayoutDataset`.
         seed: augmentation seed.
         hidden_weight: see :class:`LayoutDataset` (0: off).
+        label_resize: see :class:`LayoutDataset` (also the augmentation's crops).
     """
 
     def __init__(
@@ -347,14 +383,16 @@ class LayoutDataModule(L.LightningDataModule):
         cache: bool = True,
         seed: int = 0,
         hidden_weight: float = 0.0,
+        label_resize: str = "centre",
     ) -> None:
         super().__init__()
         self.roots = list(roots)
         self.splits = tuple(splits)
         self.kw = dict(input_size=tuple(input_size), lines=lines, boundary_sigma=boundary_sigma,
                        corner_sigma=corner_sigma, cache=cache, seed=seed,
-                       hidden_weight=hidden_weight)  # fmt: skip
-        self.augment = Augment(**augment) if augment is not None else None
+                       hidden_weight=hidden_weight, label_resize=label_resize)  # fmt: skip
+        self.augment = (Augment(**{"label_resize": label_resize, **augment})
+                        if augment is not None else None)
         self.batch_size = batch_size
         self.num_workers = num_workers
         self.max_items = dict(zip(self.splits, (max_train, max_val, max_test), strict=True))

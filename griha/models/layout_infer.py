@@ -64,6 +64,9 @@ class LayoutPredictor:
             lies below the line (``fit_layout``'s); 0: 2 px on both sides, as before.
         anchor_radius: pixels; corner peaks farther from a line's first fit are not anchors.
         anchor_min: corner peaks below this value are not anchors.
+        map_offset: the network's maps' pixels by which its lines lie below (and, without
+            ``flip_tta``, to the right of) the photo's content; the label maps are drawn with
+            the lines moved back by it (:meth:`FittedLayout.label_map`).
     """
 
     def __init__(
@@ -81,12 +84,14 @@ class LayoutPredictor:
         floor_huber_low: float = 0.0,
         anchor_radius: float = 12.0,
         anchor_min: float = 0.3,
+        map_offset: float = 0.0,
     ) -> None:
         for name, value in (("type_fit_weight", type_fit_weight), ("floor_anchor", floor_anchor),
                             ("ceiling_anchor", ceiling_anchor),
                             ("floor_huber_low", floor_huber_low),
                             ("anchor_radius", anchor_radius),
-                            ("anchor_min", anchor_min)):  # fmt: skip
+                            ("anchor_min", anchor_min),
+                            ("map_offset", map_offset)):  # fmt: skip
             if not (isinstance(value, int | float) and np.isfinite(value) and value >= 0):
                 raise ValueError(f"{name} must be a number >= 0, got {value!r}")
         self.type_fit_weight = float(type_fit_weight)
@@ -95,6 +100,7 @@ class LayoutPredictor:
         self.floor_huber_low = float(floor_huber_low)
         self.anchor_radius = float(anchor_radius)
         self.anchor_min = float(anchor_min)
+        self.map_offset = float(map_offset)
         self.flip_tta = flip_tta
         self.net = net.to(device).eval()
         self.input_size = (int(input_size[0]), int(input_size[1]))
@@ -172,7 +178,9 @@ class LayoutPredictor:
                     fitted = select_layout(boundary[k], probs[k], self.type_fit_weight, **anchor)
                 else:
                     fitted = fit_layout(boundary[k], None, **anchor)
-                out.append(LayoutPrediction(fitted.label_map(im.shape[:2]), boundary[k],
+                # mirrored and averaged maps lie as far left as right of the content
+                offset = (0.0 if self.flip_tta else self.map_offset, self.map_offset)
+                out.append(LayoutPrediction(fitted.label_map(im.shape[:2], offset), boundary[k],
                                             corner[k], probs[k], fitted))  # fmt: skip
         return out
 

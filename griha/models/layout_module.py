@@ -165,7 +165,9 @@ def export_run_weights(net: nn.Module, cfg: Any, path: str | Path, **meta: Any) 
     """:func:`export_layout_weights` with its settings taken from a ``train_layout`` config.
 
     ``model.net`` (the constructor arguments), ``data.input_size`` / ``lines``,
-    ``model.use_room_type_head``, ``task`` and ``seed``; ``meta`` adds to the metadata.
+    ``model.use_room_type_head``, ``task``, ``seed`` and ``data.label_resize`` (how the
+    training targets were resized: a config without it predates the choice, ``"opencv"``);
+    ``meta`` adds to the metadata.
     """
     from omegaconf import OmegaConf
 
@@ -174,7 +176,8 @@ def export_run_weights(net: nn.Module, cfg: Any, path: str | Path, **meta: Any) 
     return export_layout_weights(
         net, net_cfg, {"input_size": list(cfg.data.input_size), "lines": bool(cfg.data.lines)},
         path, task=cfg.get("task"), seed=int(cfg.seed),
-        use_room_type_head=bool(cfg.model.get("use_room_type_head", True)), **meta,
+        use_room_type_head=bool(cfg.model.get("use_room_type_head", True)),
+        label_resize=str(cfg.data.get("label_resize", "opencv")), **meta,
     )  # fmt: skip
 
 

@@ -73,18 +73,27 @@ class FittedLayout:
     map_size: tuple[int, int]
     extra: dict = field(default_factory=dict)
 
-    def label_map(self, size: tuple[int, int] | None = None) -> NDArray[np.uint8]:
+    def label_map(self, size: tuple[int, int] | None = None,
+                  offset: tuple[float, float] = (0.0, 0.0)) -> NDArray[np.uint8]:
         """Rasterise as a contract label map (1 floor, 2 ceiling, 3.. walls left to right).
 
         Args:
             size: (H, W) of the output (default: the maps' size); the layout is scaled.
+            offset: ``(du, dv)``, the maps' pixels by which the fitted lines lie to the right
+                of and below the photo's content (a network's learned shift, see
+                :attr:`griha.models.layout_infer.LayoutPredictor.map_offset`); the label map
+                is drawn with the lines moved back by it.
+
+        >>> fl = FittedLayout(5, [], [(0.0, 1.5)], [None], (4, 1))   # floor below v = 1.5
+        >>> fl.label_map()[:, 0].tolist(), fl.label_map(offset=(0, 1))[:, 0].tolist()
+        ([3, 3, 1, 1], [3, 1, 1, 1])
         """
         mh, mw = self.map_size
         h, w = size or self.map_size
-        # Output pixel centres in the maps' pixel coordinates.
+        # Output pixel centres in the maps' pixel coordinates (moved by the maps' offset).
         # (H, 1) and (1, W), broadcast: a photo's full size is megapixels
-        vv = ((np.arange(h) + 0.5) * (mh / h) - 0.5)[:, None]
-        uu = ((np.arange(w) + 0.5) * (mw / w) - 0.5)[None, :]
+        vv = ((np.arange(h) + 0.5) * (mh / h) - 0.5 + float(offset[1]))[:, None]
+        uu = ((np.arange(w) + 0.5) * (mw / w) - 0.5 + float(offset[0]))[None, :]
         wall = np.zeros((h, w), np.uint8)
         for a, b in self.wall_lines:
             wall += uu > a * vv + b

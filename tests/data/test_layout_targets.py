@@ -16,6 +16,7 @@ from griha.data.layout_targets import (
     layout_corners,
     layout_targets,
     relabel_walls_left_to_right,
+    resize_labels,
     room_type,
 )
 
@@ -258,3 +259,39 @@ def test_dataset_weighs_the_wall_floor_channel_where_the_boundary_is_hidden(tmp_
     np.testing.assert_array_equal(cols, np.flatnonzero(has_floor & (np.arange(64) >= 40)))
     assert (w[1][:, :40] == 1.0).all()
     assert int(item["labels"].max()) < 128     # the carrying bit is gone from the targets
+
+
+def _edge_shift(resize, src_rows: int = 240, dst_rows: int = 120) -> float:
+    """Mean signed shift (source pixels, + down) of a wall-floor edge after ``resize``,
+    over every edge position: the output's first floor row ``r`` puts the edge at output
+    coordinate ``r - 0.5``, i.e. source coordinate ``(r - 0.5 + 0.5) s - 0.5``."""
+    s = src_rows / dst_rows
+    shifts = []
+    for first_floor in range(1, src_rows):
+        lab = np.full((src_rows, 3), 3, np.uint8)
+        lab[first_floor:] = 1
+        small = resize(lab)[:, 1]
+        r = int(np.argmax(small == 1)) if (small == 1).any() else dst_rows
+        shifts.append(r * s - 0.5 - (first_floor - 0.5))
+    return float(np.mean(shifts))
+
+
+def test_resize_labels_keeps_edges_in_place_where_opencv_nearest_moves_them():
+    import cv2
+
+    # an even factor: the edge at source row E - 0.5 lands at output coordinate E/2 - 0.5, a
+    # pixel edge for even E, a pixel centre for odd E (where either neighbour is half a pixel
+    # off); OpenCV takes the first pixel of each block, always the lower one (+0.5 px)
+    nearest = _edge_shift(lambda m: cv2.resize(m, (3, 120), interpolation=cv2.INTER_NEAREST))
+    assert nearest == pytest.approx(0.5, abs=0.01)
+    assert _edge_shift(lambda m: resize_labels(m, (120, 3))) == pytest.approx(0.0, abs=0.01)
+    # a non-integer factor (a 16:9 crop stretched back): unbiased too, within a pixel
+    shift = _edge_shift(lambda m: resize_labels(m, (90, 3)), src_rows=240, dst_rows=90)
+    assert abs(shift) < 0.1
+    # exact where the edge falls between output pixels: 4 wall rows of 8 -> 2 of 4
+    lab = np.array([[3], [3], [3], [3], [1], [1], [1], [1]], np.uint8)
+    assert resize_labels(lab, (4, 1))[:, 0].tolist() == [3, 3, 1, 1]
+    assert resize_labels(lab, (8, 1)).tolist() == lab.tolist()  # identity at the same size
+    assert resize_labels(lab, (16, 1))[:, 0].tolist() == [3] * 8 + [1] * 8
+    with pytest.raises(ValueError, match="size"):
+        resize_labels(lab, (0, 1))
