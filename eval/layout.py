@@ -55,9 +55,12 @@ def _parse_post(text: str) -> tuple[str, dict[str, float]]:
 
 def evaluate(predictor, captures, limit: int | None = None) -> list[dict]:
     """Per-frame scores of one predictor over capture folders."""
-    import cv2
-
-    from griha.data.layout_targets import boundary_maps, layout_corners, room_type
+    from griha.data.layout_targets import (
+        boundary_maps,
+        layout_corners,
+        resize_labels,
+        room_type,
+    )
     from griha.io import read_capture
     from griha.metrics.layout import (
         boundary_pixel_error,
@@ -80,7 +83,7 @@ def evaluate(predictor, captures, limit: int | None = None) -> list[dict]:
             true = cap.load_layout(frame)
             h, w = true.shape
             net_wh = pred.boundary.shape[:0:-1]
-            true_small = cv2.resize(true, net_wh, interpolation=cv2.INTER_NEAREST)
+            true_small = resize_labels(true, net_wh[::-1])  # centre-aligned, as the photo
             t_type = room_type(true)
             floor = boundary_row_error(pred.labels, true, "floor")
             ceiling = boundary_row_error(pred.labels, true, "ceiling")

@@ -372,6 +372,15 @@ class PlanOptions:
         layout_floor_huber_low: the layout predictor's ``floor_huber_low`` (the floor lines'
             Huber threshold in pixels for columns below the line); None: the predictor's
             default.
+        layout_map_offset: the layout predictor's ``map_offset``: network input pixels by
+            which its lines lie below the photo's content, taken back when the label maps are
+            drawn. The bundled network (stage 8) was trained on targets a quarter of an input
+            pixel low (OpenCV's nearest resize, :func:`griha.data.layout_targets.resize_labels`);
+            0.25 and 0.5 moved the floor calibration's signed height error towards 0 on the
+            selection set (classrooms / labs -0.7 / -0.8 -> -0.2 / -0.1 cm at 0.25) but not
+            the plans (area 3.90 / 3.74 / 5.00 -> 3.94 / 3.78 / 5.22 %, and 4.51 / 3.86 / 4.91
+            % at 0.5, ``results/model_plans_map_offset_trainval.md``), so None: the predictor's
+            default, 0.
         floor_depth_sigma: floor-plane with the floor calibration: metres, the error assumed
             of a room's floor offset measured from the depth maps (the median over its photos
             of the camera height minus the height the depth of its floor pixels shows,

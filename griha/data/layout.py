@@ -87,10 +87,12 @@ LABEL_RESIZES = ("centre", "opencv")
 
 def _resize_label_map(labels: NDArray[np.uint8], size: tuple[int, int], how: str
                       ) -> NDArray[np.uint8]:
-    """(H, W) = ``size`` label map: ``"centre"``, centre-aligned nearest
-    (:func:`~griha.data.layout_targets.resize_labels`); ``"opencv"``, OpenCV's
-    ``INTER_NEAREST``, which moves boundaries half a source pixel down and right at 2x (how
-    layout stages 1-11 were trained)."""
+    """A label map resized to ``size`` = (H, W) as ``how`` says.
+
+    ``"centre"``: centre-aligned nearest (:func:`~griha.data.layout_targets.resize_labels`);
+    ``"opencv"``: OpenCV's ``INTER_NEAREST``, which moves boundaries half a source pixel down
+    and right at 2x (how layout stages 1-11 were trained).
+    """
     import cv2
 
     if how == "centre":
