@@ -295,3 +295,23 @@ def test_resize_labels_keeps_edges_in_place_where_opencv_nearest_moves_them():
     assert resize_labels(lab, (16, 1))[:, 0].tolist() == [3] * 8 + [1] * 8
     with pytest.raises(ValueError, match="size"):
         resize_labels(lab, (0, 1))
+
+
+def test_dataset_resizes_labels_centre_aligned_or_as_opencv_did(tmp_path):
+    import cv2
+
+    from griha.data.layout import LayoutDataset
+    from griha.geometry.fixtures import square_room, write_fixture_capture
+    from griha.io import read_capture
+
+    root = write_fixture_capture(tmp_path / "cap", square_room(), width=64, height=48,
+                                 focal=52.5)
+    full = read_capture(root).load_layout(read_capture(root).frames[0])
+    assert (resize_labels(full, (24, 32))
+            != cv2.resize(full, (32, 24), interpolation=cv2.INTER_NEAREST)).any()
+    for how, want in (("centre", resize_labels(full, (24, 32))),
+                      ("opencv", cv2.resize(full, (32, 24), interpolation=cv2.INTER_NEAREST))):
+        ds = LayoutDataset([root], input_size=(24, 32), label_resize=how)
+        np.testing.assert_array_equal(ds._load(0)[1], want)
+    with pytest.raises(ValueError, match="label_resize"):
+        LayoutDataset([root], input_size=(24, 32), label_resize="linear")
