@@ -96,6 +96,7 @@ def evaluate(predictor, captures, limit: int | None = None) -> list[dict]:
                 "boundary_pixel_error": boundary_pixel_error(
                     pred.boundary, boundary_maps(true_small, sigma=1.0)),
                 "floor_columns": floor["columns"], "floor_abs_px": floor["mean_abs_px"],
+                "floor_median_px": floor["median_px"], "ceiling_median_px": ceiling["median_px"],
                 "floor_below_share": floor["below_share"],
                 "ceiling_columns": ceiling["columns"], "ceiling_abs_px": ceiling["mean_abs_px"],
             })  # fmt: skip
@@ -122,6 +123,8 @@ def summarise(rows: list[dict]) -> dict[str, float]:
         "floor_abs_px": _column_mean(rows, "floor_abs_px", "floor_columns"),
         "floor_below_pct": 100 * _column_mean(rows, "floor_below_share", "floor_columns"),
         "ceiling_abs_px": _column_mean(rows, "ceiling_abs_px", "ceiling_columns"),
+        "floor_shift_px": _column_mean(rows, "floor_median_px", "floor_columns"),
+        "ceiling_shift_px": _column_mean(rows, "ceiling_median_px", "ceiling_columns"),
     }  # fmt: skip
 
 
@@ -219,12 +222,17 @@ def main() -> int:
         "(`griha.metrics.layout.boundary_row_error`), over all columns where both the "
         "predicted and the true layout have one: mean absolute error in pixels, and the share "
         "of columns whose predicted floor boundary is more than 2 px below the true one "
-        "(the wall put too close, as where furniture hides its foot).",
+        "(the wall put too close, as where furniture hides its foot); and the shift, each "
+        "photo's signed median of predicted minus true row averaged over the photos by their "
+        "columns (positive: the predicted boundary lower in the image; a network's systematic "
+        "offset, which a few columns bent by furniture do not move).",
         "",
-        "| model | preset | floor boundary px | floor > 2 px low % | ceiling boundary px |",
-        "| --- | --- | ---: | ---: | ---: |",
+        "| model | preset | floor boundary px | floor > 2 px low % | floor shift px "
+        "| ceiling boundary px | ceiling shift px |",
+        "| --- | --- | ---: | ---: | ---: | ---: | ---: |",
     ] + [f"| {r['model']} | {r['preset']} | {r['floor_abs_px']:.2f} | "
-         f"{r['floor_below_pct']:.1f} | {r['ceiling_abs_px']:.2f} |" for r in table]
+         f"{r['floor_below_pct']:.1f} | {r['floor_shift_px']:+.2f} | {r['ceiling_abs_px']:.2f} "
+         f"| {r['ceiling_shift_px']:+.2f} |" for r in table]
     args.out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     args.out.with_suffix(".json").write_text(json.dumps(
         {"commit": commit, "argv": sys.argv, "weights": args.weights, "table": table},

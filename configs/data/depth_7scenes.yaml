@@ -3,6 +3,8 @@
 _target_: griha.data.depth.DepthDataModule
 root: ${paths.root_dir}/../shared/datasets/7scenes-redkitchen
 image_size: [160, 120]
+depth_resize: centre    # depth to image_size by centre-aligned nearest; "opencv": INTER_NEAREST
+                        # (1.5 px below and right at 4x; how the bundled weights trained)
 max_frames: null
 cache: true
 batch_size: 8
@@ -12,6 +14,7 @@ train:
   root: ${data.root}
   split: train
   image_size: ${data.image_size}
+  depth_resize: ${data.depth_resize}
   cache: ${data.cache}
   max_frames: ${data.max_frames}
   augment:
@@ -24,6 +27,7 @@ val:
   root: ${data.root}
   split: val
   image_size: ${data.image_size}
+  depth_resize: ${data.depth_resize}
   cache: ${data.cache}
   max_frames: ${data.max_frames}
 test:
@@ -31,5 +35,6 @@ test:
   root: ${data.root}
   split: test
   image_size: ${data.image_size}
+  depth_resize: ${data.depth_resize}
   cache: ${data.cache}
   max_frames: ${data.max_frames}

@@ -8,6 +8,8 @@ train_root: ${data.root}  # synthetic captures to train on (val/test stay under 
 rgbd_root: ${paths.root_dir}/../shared/datasets/7scenes-redkitchen
 presets: [classrooms, labs, offices]
 image_size: [160, 120]  # (W, H) network input; the output is half of it
+depth_resize: centre    # depth to image_size by centre-aligned nearest; "opencv": INTER_NEAREST
+                        # (1.5 px below and right at 4x; how the bundled weights trained)
 max_frames: null        # cap per dataset and split, for quick runs
 synth_val_frames: 150   # evenly spread over the presets' val floors
 cache: true
@@ -20,6 +22,7 @@ train:
     presets: ${data.presets}
     split: train
     image_size: ${data.image_size}
+    depth_resize: ${data.depth_resize}
     cache: ${data.cache}
     max_frames: ${data.max_frames}
     focal_norm: ${data.focal_norm}
@@ -32,6 +35,7 @@ train:
     root: ${data.rgbd_root}
     split: train
     image_size: ${data.image_size}
+    depth_resize: ${data.depth_resize}
     cache: ${data.cache}
     max_frames: ${data.max_frames}
     focal_norm: ${data.focal_norm}
@@ -43,6 +47,7 @@ val:
     presets: ${data.presets}
     split: val
     image_size: ${data.image_size}
+    depth_resize: ${data.depth_resize}
     cache: ${data.cache}
     max_frames: ${data.synth_val_frames}
     focal_norm: ${data.focal_norm}
@@ -50,6 +55,7 @@ val:
     root: ${data.rgbd_root}
     split: val
     image_size: ${data.image_size}
+    depth_resize: ${data.depth_resize}
     cache: ${data.cache}
     max_frames: ${data.max_frames}
     focal_norm: ${data.focal_norm}
@@ -59,6 +65,7 @@ test:
     presets: ${data.presets}
     split: test
     image_size: ${data.image_size}
+    depth_resize: ${data.depth_resize}
     cache: ${data.cache}
     max_frames: ${data.max_frames}
     focal_norm: ${data.focal_norm}
@@ -66,6 +73,7 @@ test:
     root: ${data.rgbd_root}
     split: test
     image_size: ${data.image_size}
+    depth_resize: ${data.depth_resize}
     cache: ${data.cache}
     max_frames: ${data.max_frames}
     focal_norm: ${data.focal_norm}

@@ -3,6 +3,8 @@ _target_: griha.data.depth.DepthDataModule
 root: ${paths.data_dir}/generated/synth
 presets: [classrooms, labs, offices]
 image_size: [160, 120]  # (W, H) network input; the output is half of it
+depth_resize: centre    # depth to image_size by centre-aligned nearest; "opencv": INTER_NEAREST
+                        # (1.5 px below and right at 4x; how the bundled weights trained)
 max_frames: null        # cap per split, for quick runs
 cache: true             # keep resized samples in memory
 batch_size: 8
@@ -13,6 +15,7 @@ train:
   presets: ${data.presets}
   split: train
   image_size: ${data.image_size}
+  depth_resize: ${data.depth_resize}
   cache: ${data.cache}
   max_frames: ${data.max_frames}
   augment:
@@ -26,6 +29,7 @@ val:
   presets: ${data.presets}
   split: val
   image_size: ${data.image_size}
+  depth_resize: ${data.depth_resize}
   cache: ${data.cache}
   max_frames: ${data.max_frames}
 test:
@@ -34,5 +38,6 @@ test:
   presets: ${data.presets}
   split: test
   image_size: ${data.image_size}
+  depth_resize: ${data.depth_resize}
   cache: ${data.cache}
   max_frames: ${data.max_frames}

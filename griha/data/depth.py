@@ -13,7 +13,10 @@ Two sources:
 
 Samples are dicts of tensors: ``image`` (3, H, W) float RGB in [0, 1], ``depth`` (1, H, W)
 float metres (0 where unknown), ``mask`` (1, H, W) bool (valid depth). Images are resized
-with area interpolation, depth with nearest neighbour (so holes stay holes). Training
+with area interpolation, depth with centre-aligned nearest neighbour (so holes stay holes,
+:func:`griha.data.resample.resize_nearest`; ``depth_resize="opencv"``: OpenCV's
+``INTER_NEAREST``, which put the depth 1.5 photo pixels below and right of the photo at 4x, as
+the bundled depth weights trained). Training
 augmentation follows the DenseDepth reference: horizontal flip (p = 0.5) and a random
 permutation of the colour channels (p = 0.25); an optional mild photometric jitter
 (brightness, contrast, gamma) helps the transfer from rendered to real photos.
@@ -38,6 +41,7 @@ except ImportError:  # pragma: no cover
 
 __all__ = [
     "SEVEN_SCENES_SPLIT",
+    "DEPTH_RESIZES",
     "CaptureDepthDataset",
     "DepthAugment",
     "DepthDataModule",
@@ -58,20 +62,41 @@ SEVEN_SCENES_SPLIT: dict[str, tuple[int, int]] = {
 _FRAME_RE = re.compile(r"frame-(\d+)\.color\.(jpg|png)$")
 
 
+#: How depth maps are brought to the network's size: ``"centre"``, centre-aligned nearest
+#: neighbour; ``"opencv"``, OpenCV's ``INTER_NEAREST`` (the first source pixel of each block:
+#: the depth ``(scale - 1) / 2`` source pixels below and right of the area-resized photo; how
+#: the bundled depth weights trained, 7-Scenes' 640x480 frames at 160x120 1.5 px off).
+DEPTH_RESIZES = ("centre", "opencv")
+
+
 def resize_pair(
-    image: NDArray[np.uint8], depth: NDArray[np.float32] | None, size: Sequence[int] | None
+    image: NDArray[np.uint8], depth: NDArray[np.float32] | None, size: Sequence[int] | None,
+    depth_resize: str = "centre",
 ) -> tuple[NDArray[np.uint8], NDArray[np.float32] | None]:
     """Resize an (H, W, 3) image (area) and its (H', W') depth (nearest) to ``size`` = (W, H).
 
-    ``size`` None keeps the image's size (depth is then brought to the image's size).
+    ``size`` None keeps the image's size (depth is then brought to the image's size);
+    ``depth_resize`` is one of :data:`DEPTH_RESIZES`.
+
+    >>> img = np.zeros((8, 8, 3), np.uint8)
+    >>> dep = np.repeat(np.array([1, 1, 1, 0, 0, 2, 2, 2], np.float32)[None], 8, axis=0)
+    >>> resize_pair(img, dep, (2, 2))[1][0].tolist()             # the source pixels 1 and 6
+    [1.0, 2.0]
+    >>> resize_pair(img, dep, (2, 2), "opencv")[1][0].tolist()   # 0 and 4: the hole
+    [1.0, 0.0]
     """
     import cv2
 
+    from griha.data.resample import resize_nearest
+
+    if depth_resize not in DEPTH_RESIZES:
+        raise ValueError(f"depth_resize: expected one of {DEPTH_RESIZES}, got {depth_resize!r}")
     w, h = (image.shape[1], image.shape[0]) if size is None else (int(size[0]), int(size[1]))
     if image.shape[:2] != (h, w):
         image = cv2.resize(image, (w, h), interpolation=cv2.INTER_AREA)
     if depth is not None and depth.shape != (h, w):
-        depth = cv2.resize(depth, (w, h), interpolation=cv2.INTER_NEAREST)
+        depth = (resize_nearest(depth, (h, w)) if depth_resize == "centre"
+                 else cv2.resize(depth, (w, h), interpolation=cv2.INTER_NEAREST))
     return image, depth
 
 
@@ -112,6 +137,7 @@ class _DepthBase(Dataset):
     for that focal length, ``Z * focal_norm / (fx / W)`` (a photo taken with a longer lens
     shows the scene as a shorter one would from nearer), so that a network need not guess
     the camera's focal length from the photo; the predictor scales back with each photo's own.
+    ``depth_resize``: one of :data:`DEPTH_RESIZES`.
     """
 
     def __init__(
@@ -121,7 +147,12 @@ class _DepthBase(Dataset):
         cache: bool,
         max_depth: float,
         focal_norm: float | None = None,
+        depth_resize: str = "centre",
     ) -> None:
+        if depth_resize not in DEPTH_RESIZES:
+            raise ValueError(f"depth_resize: expected one of {DEPTH_RESIZES}, "
+                             f"got {depth_resize!r}")
+        self.depth_resize = depth_resize
         self.focal_norm = None if focal_norm is None else float(focal_norm)
         self.image_size = None if image_size is None else (int(image_size[0]), int(image_size[1]))
         if augment is True:
@@ -150,7 +181,7 @@ class _DepthBase(Dataset):
         image, depth = self._load(index)
         if self.focal_norm is not None:
             depth = depth * np.float32(self.focal_norm * image.shape[1] / self.focal_px(index))
-        image, depth = resize_pair(image, depth, self.image_size)
+        image, depth = resize_pair(image, depth, self.image_size, self.depth_resize)
         if self.cache:
             self._cache[key] = (image, depth)
         return image, depth
@@ -197,6 +228,7 @@ class CaptureDepthDataset(_DepthBase):
             written); :meth:`refresh` picks up what appeared since.
         focal_norm: express depth for this focal length over image width (see
             :class:`_DepthBase`); None: as stored.
+        depth_resize: ``"centre"`` or ``"opencv"`` (:data:`DEPTH_RESIZES`).
 
     Raises:
         FileNotFoundError: when no capture with depth is found.
@@ -214,8 +246,9 @@ class CaptureDepthDataset(_DepthBase):
         max_frames: int | None = None,
         missing_ok: bool = False,
         focal_norm: float | None = None,
+        depth_resize: str = "centre",
     ) -> None:
-        super().__init__(image_size, augment, cache, max_depth, focal_norm)
+        super().__init__(image_size, augment, cache, max_depth, focal_norm, depth_resize)
         self.root = Path(root)
         if presets:
             self.search = [self.root / p / split if split else self.root / p for p in presets]
@@ -283,7 +316,7 @@ class RGBDFolderDataset(_DepthBase):
     Args:
         root: the folder with ``frame-NNNNNN.{color.jpg,depth.png,pose.txt}``.
         split: a key of :data:`SEVEN_SCENES_SPLIT` or a (first, end) frame-number range.
-        image_size, augment, cache, max_depth, max_frames, focal_norm: as
+        image_size, augment, cache, max_depth, max_frames, focal_norm, depth_resize: as
             :class:`CaptureDepthDataset`.
 
     Attributes:
@@ -301,8 +334,9 @@ class RGBDFolderDataset(_DepthBase):
         max_depth: float = 10.0,
         max_frames: int | None = None,
         focal_norm: float | None = None,
+        depth_resize: str = "centre",
     ) -> None:
-        super().__init__(image_size, augment, cache, max_depth, focal_norm)
+        super().__init__(image_size, augment, cache, max_depth, focal_norm, depth_resize)
         self.root = Path(root)
         if not self.root.is_dir():
             raise FileNotFoundError(f"RGB-D folder {self.root} does not exist")

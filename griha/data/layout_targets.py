@@ -117,26 +117,6 @@ def _check_labels(labels: NDArray) -> NDArray[np.int32]:
     return lab.astype(np.int32)
 
 
-def _nearest_rows(n_src: int, n_dst: int) -> NDArray[np.int64]:
-    """Source index of each output pixel of a centre-aligned nearest resize along one axis.
-
-    Output pixel ``i`` is centred at source coordinate ``(i + 0.5) n_src / n_dst - 0.5``
-    (pixel centres at integers) and takes the nearest source pixel. Where that centre lies
-    exactly between two (an even scale factor: every pixel), even outputs take the one before
-    and odd outputs the one after, so that edges move by half a source pixel either way and
-    by none on average.
-
-    >>> _nearest_rows(8, 4).tolist(), _nearest_rows(4, 8).tolist(), _nearest_rows(6, 4).tolist()
-    ([0, 3, 4, 7], [0, 0, 1, 1, 2, 2, 3, 3], [0, 2, 3, 5])
-    """
-    x = (np.arange(n_dst) + 0.5) * (n_src / n_dst) - 0.5
-    lo = np.floor(x)
-    frac = x - lo
-    idx = np.where(frac > 0.5, lo + 1, lo)
-    idx = np.where(np.abs(frac - 0.5) < 1e-9, lo + np.arange(n_dst) % 2, idx)
-    return np.clip(idx, 0, n_src - 1).astype(np.int64)
-
-
 def resize_labels(labels: NDArray[np.integer], size: tuple[int, int]) -> NDArray:
     """A label map resized to ``size`` = (H, W) by centre-aligned nearest sampling.
 
@@ -144,8 +124,9 @@ def resize_labels(labels: NDArray[np.integer], size: tuple[int, int]) -> NDArray
     block: a 2x downsampled map shows every boundary half a source pixel lower and to the
     right of the image resized by area (on average; measured on the synthetic labels: +0.49
     px). Networks trained on such targets learn the shift. Here each output pixel takes the
-    source pixel nearest its centre (ties split evenly, :func:`_nearest_rows`), so boundaries
-    stay where the photo's content is, on average.
+    source pixel nearest its centre (ties split evenly,
+    :func:`griha.data.resample.nearest_indices`), so boundaries stay where the photo's
+    content is, on average.
 
     Args:
         labels: (H0, W0) label map (any integer dtype; the bit pattern is kept).
@@ -158,13 +139,12 @@ def resize_labels(labels: NDArray[np.integer], size: tuple[int, int]) -> NDArray
     >>> resize_labels(lab, (4, 1))[:, 0].tolist()   # the wall-floor edge at source row 3.5
     [3, 3, 1, 1]
     """
+    from griha.data.resample import resize_nearest
+
     lab = np.asarray(labels)
     if lab.ndim != 2:
         raise ValueError(f"labels: expected an (H, W) map, got shape {lab.shape}")
-    h, w = int(size[0]), int(size[1])
-    if h < 1 or w < 1:
-        raise ValueError(f"size: expected (H, W) >= 1, got {size!r}")
-    return lab[_nearest_rows(lab.shape[0], h)][:, _nearest_rows(lab.shape[1], w)]
+    return resize_nearest(lab, size)
 
 
 def relabel_walls_left_to_right(labels: NDArray[np.integer]) -> NDArray[np.uint8]:

@@ -146,13 +146,17 @@ def boundary_row_error(
         threshold: pixels; the shares count columns off by more than this.
 
     Returns:
-        ``{"columns", "mean_abs_px", "below_share", "above_share"}`` (NaN errors when no
-        column has both boundaries).
+        ``{"columns", "mean_abs_px", "median_px", "below_share", "above_share"}``: the mean
+        absolute difference, the signed median of predicted minus true row (positive: the
+        predicted boundary lower in the image; a median so that a few columns bent by
+        furniture do not hide a network's systematic shift), and the shares of columns off
+        by more than ``threshold`` below / above (NaN errors when no column has both
+        boundaries).
 
     >>> true = np.array([[2, 2, 2, 2], [3, 3, 4, 4], [3, 3, 4, 4], [1, 1, 1, 1], [1, 1, 1, 1]])
     >>> pred = true.copy(); pred[3, 2:] = 4      # the right wall's foot one row lower
     >>> boundary_row_error(pred, true, threshold=0.5)
-    {'columns': 4, 'mean_abs_px': 0.5, 'below_share': 0.5, 'above_share': 0.0}
+    {'columns': 4, 'mean_abs_px': 0.5, 'median_px': 0.5, 'below_share': 0.5, 'above_share': 0.0}
     """
     from griha.geometry.ceiling import ceiling_lower_boundary
     from griha.geometry.runs import floor_upper_boundary
@@ -173,8 +177,8 @@ def boundary_row_error(
     d = rows(p) - rows(t)
     d = d[np.isfinite(d)]
     if len(d) == 0:
-        return {"columns": 0, "mean_abs_px": float("nan"), "below_share": float("nan"),
-                "above_share": float("nan")}
+        return {"columns": 0, "mean_abs_px": float("nan"), "median_px": float("nan"),
+                "below_share": float("nan"), "above_share": float("nan")}
     return {"columns": len(d), "mean_abs_px": float(np.abs(d).mean()),
-            "below_share": float((d > threshold).mean()),
+            "median_px": float(np.median(d)), "below_share": float((d > threshold).mean()),
             "above_share": float((d < -threshold).mean())}

@@ -64,13 +64,18 @@ def test_boundary_row_error_is_zero_for_identical_maps_and_counts_a_known_shift(
     lab[:4] = 2  # ceiling rows 0-3
     lab[12:] = 1  # floor from row 12
     same = boundary_row_error(lab, lab)
-    assert same == {"columns": 10, "mean_abs_px": 0.0, "below_share": 0.0, "above_share": 0.0}
+    assert same == {"columns": 10, "mean_abs_px": 0.0, "median_px": 0.0, "below_share": 0.0,
+                    "above_share": 0.0}
     pred = lab.copy()
     pred[12:15, :4] = 3  # furniture: the floor seen from row 15 in 4 of 10 columns
     pred[4:7, :] = 2  # the ceiling boundary 3 rows low everywhere
     floor = boundary_row_error(pred, lab, "floor")
-    assert floor == {"columns": 10, "mean_abs_px": 1.2, "below_share": 0.4, "above_share": 0.0}
+    assert floor == {"columns": 10, "mean_abs_px": 1.2, "median_px": 0.0, "below_share": 0.4,
+                     "above_share": 0.0}  # 6 of 10 columns right: the median is unmoved
     ceiling = boundary_row_error(pred, lab, "ceiling")
     assert ceiling["mean_abs_px"] == 3.0 and ceiling["below_share"] == 1.0
+    assert ceiling["median_px"] == 3.0  # the ceiling's lower boundary 3 rows lower
+    pred[12:13, :] = 3  # the floor one row lower in all columns, 3 more in 4 of them
+    assert boundary_row_error(pred, lab, "floor")["median_px"] == 1.0
     with pytest.raises(ValueError, match="region"):
         boundary_row_error(pred, lab, "wall")

@@ -88,6 +88,24 @@ def test_rgbd_folder_split_poses_and_holes(tmp_path):
         RGBDFolderDataset(root, (1000, 2000))
 
 
+def test_rgbd_depth_is_resized_centre_aligned_or_as_opencv_did(tmp_path):
+    import cv2
+
+    root = write_rgbd_folder(tmp_path / "kitchen", frames=(0,))
+    depth = np.full((48, 64), 1000, np.uint16)
+    depth[:, 33:] = 3000  # photo columns 33.. far: output column 8 (photo 32-35) mostly far
+    cv2.imwrite(str(root / "frame-000000.depth.png"), depth)
+    # at 4x output column j is centred on photo column 4j + 1.5 and takes 4j + 1 (even j) or
+    # 4j + 2 (odd j); OpenCV takes 4j, the block's first pixel: column 8 is 33 (far) or 32
+    for how, first_far in (("centre", 8), ("opencv", 9)):
+        ds = RGBDFolderDataset(root, "train", image_size=(16, 12), depth_resize=how)
+        row = ds[0]["depth"][0, 5].numpy()
+        assert int(np.argmax(row > 2.0)) == first_far, how
+        assert set(np.round(row, 3).tolist()) == {1.0, 3.0}  # values copied, never blended
+    with pytest.raises(ValueError, match="depth_resize"):
+        RGBDFolderDataset(root, "train", depth_resize="linear")
+
+
 def test_augment_flip_and_channel_permutation():
     image = np.zeros((2, 3, 3), np.uint8)
     image[..., 0] = [[1, 2, 3], [4, 5, 6]]

@@ -1,0 +1,71 @@
+"""Centre-aligned nearest-neighbour resizing of label and depth maps.
+
+OpenCV's ``INTER_NEAREST`` (and torch's ``mode="nearest"``) take source pixel
+``floor(i * scale)`` for output pixel ``i``: the first pixel of each block. A map resized so
+shows every edge ``(scale - 1) / 2`` source pixels lower and to the right of the photo that
+was resized by area (half a pixel at 2x, 1.5 at 4x), and a network trained on such targets
+learns the shift. Here each output pixel takes the source pixel nearest its centre, so edges
+stay where the photo's content is; values are never blended (labels stay labels, a depth
+hole stays a hole).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["nearest_indices", "resize_nearest"]
+
+
+def nearest_indices(n_src: int, n_dst: int) -> NDArray[np.int64]:
+    """Source index of each output pixel of a centre-aligned nearest resize along one axis.
+
+    Output pixel ``i`` is centred at source coordinate ``(i + 0.5) n_src / n_dst - 0.5``
+    (pixel centres at integers) and takes the nearest source pixel. Where that centre lies
+    exactly between two (an even scale factor: every pixel), even outputs take the one before
+    and odd outputs the one after, so that edges move by half a source pixel either way and
+    by none on average.
+
+    Args:
+        n_src: source length, pixels (>= 1).
+        n_dst: output length, pixels (>= 1).
+
+    Returns:
+        (n_dst,) int64 source indices in ``[0, n_src)``.
+
+    >>> nearest_indices(8, 4).tolist(), nearest_indices(4, 8).tolist()
+    ([0, 3, 4, 7], [0, 0, 1, 1, 2, 2, 3, 3])
+    >>> nearest_indices(6, 4).tolist(), nearest_indices(640, 160)[:3].tolist()
+    ([0, 2, 3, 5], [1, 6, 9])
+    """
+    if n_src < 1 or n_dst < 1:
+        raise ValueError(f"expected lengths >= 1, got {n_src} -> {n_dst}")
+    x = (np.arange(n_dst) + 0.5) * (n_src / n_dst) - 0.5
+    lo = np.floor(x)
+    frac = x - lo
+    idx = np.where(frac > 0.5, lo + 1, lo)
+    idx = np.where(np.abs(frac - 0.5) < 1e-9, lo + np.arange(n_dst) % 2, idx)
+    return np.clip(idx, 0, n_src - 1).astype(np.int64)
+
+
+def resize_nearest(a: NDArray, size: tuple[int, int]) -> NDArray:
+    """An (H0, W0, ...) array resized to ``size`` = (H, W) by centre-aligned nearest sampling.
+
+    Args:
+        a: (H0, W0) or (H0, W0, C) array of any dtype (values are copied, never blended).
+        size: (H, W) of the output, pixels.
+
+    Returns:
+        (H, W, ...) array of ``a``'s dtype.
+
+    >>> d = np.array([[1.0, 1.0, 0.0, 0.0], [2.0, 2.0, 3.0, 3.0]], np.float32)
+    >>> resize_nearest(d, (1, 2)).tolist()   # ties at 2x: row 0; columns 0 and 3
+    [[1.0, 0.0]]
+    """
+    arr = np.asarray(a)
+    if arr.ndim < 2:
+        raise ValueError(f"expected an (H, W, ...) array, got shape {arr.shape}")
+    h, w = int(size[0]), int(size[1])
+    if h < 1 or w < 1:
+        raise ValueError(f"size: expected (H, W) >= 1, got {tuple(size)!r}")
+    return arr[nearest_indices(arr.shape[0], h)][:, nearest_indices(arr.shape[1], w)]
