@@ -11,6 +11,7 @@ import torch.nn.functional as F  # noqa: N812
 from lightning.pytorch import LightningModule
 from torch import nn
 
+from griha.data.resample import nearest_indices
 from griha.models.losses.depth import DenseDepthLoss
 from griha.training import load_net_weights
 
@@ -27,7 +28,9 @@ def downsample_depth(
     """Bring (B, 1, H, W) metric depth and its mask to ``size`` = (h, w).
 
     For an integer factor each output pixel is the mean of the valid input pixels of its
-    block (valid if any is); otherwise nearest neighbour.
+    block (valid if any is); otherwise centre-aligned nearest neighbour
+    (:func:`griha.data.resample.nearest_indices`; torch's ``mode="nearest"`` would take the
+    first pixel of each block and shift the targets towards the bottom right).
     """
     h, w = size
     H, W = depth.shape[-2:]  # noqa: N806
@@ -39,9 +42,10 @@ def downsample_depth(
         num = F.avg_pool2d(depth * m, k)
         den = F.avg_pool2d(m, k)
         return num / den.clamp_min(1e-6), den > 0
-    d = F.interpolate(depth, size=size, mode="nearest")
-    m = F.interpolate(mask.to(depth.dtype), size=size, mode="nearest") > 0.5
-    return d, m
+    rows = torch.from_numpy(nearest_indices(H, h)).to(depth.device)
+    cols = torch.from_numpy(nearest_indices(W, w)).to(depth.device)
+    return (depth.index_select(-2, rows).index_select(-1, cols),
+            mask.index_select(-2, rows).index_select(-1, cols))
 
 
 def colourise(depth: np.ndarray, max_depth: float = 10.0, cmap: str = "magma_r") -> np.ndarray:

@@ -137,6 +137,16 @@ def test_downsample_depth_averages_valid_pixels_only():
     assert not bool(m)
 
 
+def test_downsample_depth_non_integer_factor_takes_the_pixel_nearest_each_centre():
+    # 6 -> 4 rows (1.5x): output centres at source rows 0.25, 1.75, 3.25, 4.75 -> 0, 2, 3, 5
+    # (torch's "nearest" takes floor(1.5 i) = 0, 1, 3, 4: every edge a quarter pixel low).
+    depth = torch.arange(1.0, 7.0).reshape(1, 1, 6, 1)
+    mask = depth != 3.0
+    d, m = downsample_depth(depth, mask, (4, 1))
+    assert d.flatten().tolist() == [1.0, 3.0, 4.0, 6.0]
+    assert m.flatten().tolist() == [True, False, True, True]
+
+
 def test_capture_dataset_refresh_picks_up_new_captures(tmp_path):
     root = write_synth_tree(tmp_path / "synth", presets=("offices",), splits=("train",))
     ds = CaptureDepthDataset(root, presets=["offices", "labs"], split="train", missing_ok=True,
