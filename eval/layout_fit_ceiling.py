@@ -19,10 +19,9 @@ import numpy as np
 
 
 def main() -> int:
-    import cv2
 
     from griha.data.layout import find_captures
-    from griha.data.layout_targets import layout_corners, layout_targets
+    from griha.data.layout_targets import layout_corners, layout_targets, resize_labels
     from griha.io import read_capture
     from griha.metrics.layout import lsun_corner_error, lsun_pixel_error
     from griha.models.layout_post import fit_layout
@@ -48,8 +47,7 @@ def main() -> int:
                 if frame.layout is None:
                     continue
                 true = cap.load_layout(frame)
-                small = cv2.resize(true, (args.size[1], args.size[0]),
-                                   interpolation=cv2.INTER_NEAREST)
+                small = resize_labels(true, (args.size[0], args.size[1]))
                 t = layout_targets(small, boundary_sigma=1.5)
                 fitted = fit_layout(t.boundaries, t.room_type if t.room_type >= 0 else None)
                 pred = fitted.label_map(true.shape)

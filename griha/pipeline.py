@@ -374,8 +374,9 @@ class PlanOptions:
             default.
         layout_map_offset: the layout predictor's ``map_offset``: network input pixels by
             which its lines lie below the photo's content, taken back when the label maps are
-            drawn. The bundled network (stage 8) was trained on targets a quarter of an input
-            pixel low (OpenCV's nearest resize, :func:`griha.data.layout_targets.resize_labels`);
+            drawn. The bundled network (stage 8) was trained with OpenCV's nearest resize
+            (:func:`griha.data.layout_targets.resize_labels`), which put the targets of its
+            stretched-back crops (30 % of the photos) 0.3-0.45 input pixels low or right;
             0.25 and 0.5 moved the floor calibration's signed height error towards 0 on the
             selection set (classrooms / labs -0.7 / -0.8 -> -0.2 / -0.1 cm at 0.25) but not
             the plans (area 3.90 / 3.74 / 5.00 -> 3.94 / 3.78 / 5.22 %, and 4.51 / 3.86 / 4.91

@@ -9,7 +9,8 @@ rgbd_root: ${paths.root_dir}/../shared/datasets/7scenes-redkitchen
 presets: [classrooms, labs, offices]
 image_size: [160, 120]  # (W, H) network input; the output is half of it
 depth_resize: centre    # depth to image_size by centre-aligned nearest; "opencv": INTER_NEAREST
-                        # (1.5 px below and right at 4x; how the bundled weights trained)
+                        # (1.5 px below and right for 7-Scenes at 4x, 0.5 px for
+                        # 320x240 synthetic captures at 2x; how the bundled weights trained)
 max_frames: null        # cap per dataset and split, for quick runs
 synth_val_frames: 150   # evenly spread over the presets' val floors
 cache: true

@@ -4,7 +4,7 @@ root: ${paths.data_dir}/generated/synth
 presets: [classrooms, labs, offices]
 image_size: [160, 120]  # (W, H) network input; the output is half of it
 depth_resize: centre    # depth to image_size by centre-aligned nearest; "opencv": INTER_NEAREST
-                        # (1.5 px below and right at 4x; how the bundled weights trained)
+                        # (0.5 px below and right at 2x; how the bundled weights trained)
 max_frames: null        # cap per split, for quick runs
 cache: true             # keep resized samples in memory
 batch_size: 8

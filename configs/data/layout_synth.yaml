@@ -17,7 +17,8 @@ corner_sigma: 2.0        # corner heat-map Gaussian, input pixels
 cache: true              # keep resized photos and label maps in memory
 seed: ${seed}
 label_resize: centre     # label maps resized by centre-aligned nearest ("opencv": INTER_NEAREST,
-                         # half a photo pixel down and right at 2x; how stages 1-11 trained)
+                         # half a photo pixel down and right at 2x; how stages 1-11 resized
+                         # their crops, their 160x120 captures were not resized)
 hidden_weight: 0.0       # > 0: extra loss weight of the wall-floor channel where furniture hides
                          # the boundary (needs depth maps: make_layout_data.py --depth)
 augment:

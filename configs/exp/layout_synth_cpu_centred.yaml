@@ -3,8 +3,10 @@
 # on 360 fresh training captures per preset, data/generated/layout_new, lr 1e-4 annealed per
 # step to 1e-6) with the label maps resized to the input by centre-aligned nearest sampling
 # (data.label_resize=centre, the default since this stage). Stages 1-11 resized them with
-# OpenCV's INTER_NEAREST, which put every target boundary a quarter of an input pixel below
-# and right of the photo's content; this run is the same recipe without that shift.
+# OpenCV's INTER_NEAREST, but their 160x120 captures have the input's size: only the 30 % of
+# photos cropped and stretched back (Augment.crop) had targets 0.3-0.45 input pixels below or
+# right of the photo's content. This run is stage 10's recipe without that, so it also
+# measures how much two runs of one recipe differ.
 defaults:
   - layout_synth_cpu_more
 

@@ -64,8 +64,9 @@ _FRAME_RE = re.compile(r"frame-(\d+)\.color\.(jpg|png)$")
 
 #: How depth maps are brought to the network's size: ``"centre"``, centre-aligned nearest
 #: neighbour; ``"opencv"``, OpenCV's ``INTER_NEAREST`` (the first source pixel of each block:
-#: the depth ``(scale - 1) / 2`` source pixels below and right of the area-resized photo; how
-#: the bundled depth weights trained, 7-Scenes' 640x480 frames at 160x120 1.5 px off).
+#: the depth ``(scale - 1) / 2`` source pixels below and right of the area-resized photo at an
+#: integer factor; how the bundled depth weights trained: 7-Scenes' 640x480 frames at 160x120
+#: 1.5 px off, the synthetic world's 320x240 captures 0.5 px, its 160x120 ones not resized).
 DEPTH_RESIZES = ("centre", "opencv")
 
 
@@ -427,7 +428,7 @@ class DepthDataModule(LightningDataModule):
         train_repeat: times each training dataset is listed, in ``train``'s order (a mixture's
             proportions); None: once each.
         **shared: other values the dataset configs share by interpolation (``root``,
-            ``presets``, ``cache``, ``max_frames``); recorded, not used here.
+            ``presets``, ``cache``, ``max_frames``, ``depth_resize``); recorded, not used here.
     """
 
     def __init__(

@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 from torch.utils.data import DataLoader, Dataset
 
 from griha.data.layout_targets import layout_targets, resize_labels
+from griha.data.resample import nearest_indices
 
 __all__ = [
     "IMAGE_MEAN",
@@ -228,8 +229,11 @@ class LayoutDataset(Dataset):
             so that boundaries stay where the photo (resized by area) shows them;
             ``"opencv"``, OpenCV's ``INTER_NEAREST``, which takes the first source pixel of
             each block and at 2x puts every boundary of the targets half a photo pixel (a
-            quarter of an input pixel) below and right of the photo's (+0.49 px measured,
-            ``tests/data/test_layout_targets.py``): layout stages 1-11 were trained so.
+            quarter of an input pixel) below and right of the photo's (+0.50 px measured,
+            ``tests/data/test_layout_targets.py``). Layout stages 1-11 were trained so, but
+            their captures already had the input's size (160x120): only the crops of
+            :class:`Augment` (from stage 6, 30 % of the photos) were resized, stretched
+            back 0.3-0.45 input pixels low or right.
     """
 
     def __init__(
@@ -296,7 +300,7 @@ class LayoutDataset(Dataset):
         labels = _resize_label_map(labels, (h, w), self.label_resize)
         if hidden is not None:
             # carried through the geometric augmentation in the label map's top bit
-            cols = hidden[((np.arange(w) + 0.5) * len(hidden) / w).astype(int)]
+            cols = hidden[nearest_indices(len(hidden), w)]
             labels = labels.copy()
             labels[:, cols] |= HIDDEN_BIT
         if self.cache is not None:

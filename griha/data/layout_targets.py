@@ -122,8 +122,9 @@ def resize_labels(labels: NDArray[np.integer], size: tuple[int, int]) -> NDArray
 
     OpenCV's ``INTER_NEAREST`` takes source pixel ``floor(i * scale)``, the first of each
     block: a 2x downsampled map shows every boundary half a source pixel lower and to the
-    right of the image resized by area (on average; measured on the synthetic labels: +0.49
-    px). Networks trained on such targets learn the shift. Here each output pixel takes the
+    right of the image resized by area (on average; measured on the synthetic labels: +0.50
+    px), other factors by about ``scale / 2`` (:mod:`griha.data.resample`). Networks trained
+    on such targets learn the shift. Here each output pixel takes the
     source pixel nearest its centre (ties split evenly,
     :func:`griha.data.resample.nearest_indices`), so boundaries stay where the photo's
     content is, on average.

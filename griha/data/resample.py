@@ -2,9 +2,11 @@
 
 OpenCV's ``INTER_NEAREST`` (and torch's ``mode="nearest"``) take source pixel
 ``floor(i * scale)`` for output pixel ``i``: the first pixel of each block. A map resized so
-shows every edge ``(scale - 1) / 2`` source pixels lower and to the right of the photo that
-was resized by area (half a pixel at 2x, 1.5 at 4x), and a network trained on such targets
-learns the shift. Here each output pixel takes the source pixel nearest its centre, so edges
+shows every edge lower and to the right of the photo that was resized by area: by
+``(scale - 1) / 2`` source pixels at an integer factor (half a pixel at 2x, 1.5 at 4x), by
+about ``scale / 2`` at another (0.88 photo pixels from 240 to 128 rows; stretching a crop of
+70-90 % back up, 0.3-0.45 output pixels), and a network trained on such targets learns the
+shift. Here each output pixel takes the source pixel nearest its centre, so edges
 stay where the photo's content is; values are never blended (labels stay labels, a depth
 hole stays a hole).
 """

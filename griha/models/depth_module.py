@@ -45,7 +45,7 @@ def downsample_depth(
     rows = torch.from_numpy(nearest_indices(H, h)).to(depth.device)
     cols = torch.from_numpy(nearest_indices(W, w)).to(depth.device)
     return (depth.index_select(-2, rows).index_select(-1, cols),
-            mask.index_select(-2, rows).index_select(-1, cols))
+            mask.index_select(-2, rows).index_select(-1, cols).bool())
 
 
 def colourise(depth: np.ndarray, max_depth: float = 10.0, cmap: str = "magma_r") -> np.ndarray:
