@@ -24,6 +24,8 @@ __all__ = [
     "RoomScore",
     "PlanScore",
     "score_plan",
+    "PairedDifference",
+    "paired_difference",
 ]
 
 
@@ -158,3 +160,70 @@ def score_plan(estimate: Plan, ground_truth: Plan) -> PlanScore:
         rooms=rooms,
         extra_rooms=[r.id for r in estimate.rooms if r.id not in gt_ids],
     )
+
+
+@dataclass(frozen=True)
+class PairedDifference:
+    """Candidate minus baseline over the same captures (see :func:`paired_difference`).
+
+    Attributes:
+        n: captures paired.
+        base_mean, cand_mean: the two means (the metric's unit, e.g. % area MAPE).
+        diff_mean: mean of the per-capture differences (candidate - baseline).
+        diff_se: its standard error, ``std(d, ddof=1) / sqrt(n)`` (nan for n < 2).
+        ci95: (low, high) two-sided 95 % t interval of ``diff_mean`` (nan for n < 2).
+        better, worse: captures where the candidate is lower / higher than the baseline.
+    """
+
+    n: int
+    base_mean: float
+    cand_mean: float
+    diff_mean: float
+    diff_se: float
+    ci95: tuple[float, float]
+    better: int
+    worse: int
+
+
+def paired_difference(base: ArrayLike, cand: ArrayLike) -> PairedDifference:
+    """Mean paired difference of an error metric, with its standard error and 95 % t interval.
+
+    Two layout candidates planned on the same floors differ by much less than the floors
+    differ among themselves (a floor's area MAPE varies by 3-4 points, its difference between
+    candidates by 2-3), so candidates are compared on their per-capture differences.
+
+    Args:
+        base: (N,) the baseline's error per capture.
+        cand: (N,) the candidate's error on the same captures, in the same order.
+
+    Returns:
+        The :class:`PairedDifference`.
+
+    Raises:
+        ValueError: when the arrays differ in length, are empty or hold non-finite values.
+
+    >>> d = paired_difference([1.0, 2.0, 3.0], [2.0, 2.0, 5.0])
+    >>> d.diff_mean, round(d.diff_se, 4), d.better, d.worse
+    (1.0, 0.5774, 0, 2)
+    """
+    from scipy import stats
+
+    a = np.asarray(base, dtype=np.float64).reshape(-1)
+    b = np.asarray(cand, dtype=np.float64).reshape(-1)
+    if a.shape != b.shape:
+        raise ValueError(f"base and cand differ in length: {a.size} and {b.size} captures")
+    if a.size == 0:
+        raise ValueError("no captures to pair")
+    if not (np.isfinite(a).all() and np.isfinite(b).all()):
+        raise ValueError("non-finite error values")
+    d = b - a
+    n = int(d.size)
+    if n > 1:
+        se = float(d.std(ddof=1) / np.sqrt(n))
+        half = float(stats.t.ppf(0.975, n - 1)) * se
+    else:
+        se = half = float("nan")
+    m = float(d.mean())
+    return PairedDifference(n=n, base_mean=float(a.mean()), cand_mean=float(b.mean()),
+                            diff_mean=m, diff_se=se, ci95=(m - half, m + half),
+                            better=int((d < 0).sum()), worse=int((d > 0).sum()))

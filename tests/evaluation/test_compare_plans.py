@@ -1,0 +1,86 @@
+"""eval/compare_plans.py and griha.metrics.plan.paired_difference on hand-worked values."""
+
+import csv
+import importlib.util
+import math
+
+import pytest
+
+from griha.metrics.plan import paired_difference
+
+from _helpers import REPO_ROOT
+
+
+def _module():
+    spec = importlib.util.spec_from_file_location("compare_plans",
+                                                  REPO_ROOT / "eval" / "compare_plans.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _write(path, rows):
+    with open(path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=["preset", "variant", "source", "capture",
+                                           "area_mape"])
+        w.writeheader()
+        w.writerows(rows)
+
+
+def test_paired_difference_hand_worked():
+    # differences 1, 0, 2, 1: mean 1, sample sd sqrt(2/3), se sqrt(2/3)/2; t(0.975, 3) = 3.1824
+    d = paired_difference([4.0, 5.0, 3.0, 2.0], [5.0, 5.0, 5.0, 3.0])
+    assert d.n == 4 and d.base_mean == 3.5 and d.cand_mean == 4.5 and d.diff_mean == 1.0
+    assert d.diff_se == pytest.approx(math.sqrt(2 / 3) / 2)
+    assert d.ci95[1] - 1.0 == pytest.approx(3.182446 * math.sqrt(2 / 3) / 2, rel=1e-5)
+    assert (d.better, d.worse) == (0, 3)
+    one = paired_difference([2.0], [1.0])
+    assert one.diff_mean == -1.0 and math.isnan(one.diff_se) and one.better == 1
+    with pytest.raises(ValueError, match="differ in length"):
+        paired_difference([1.0, 2.0], [1.0])
+    with pytest.raises(ValueError, match="non-finite"):
+        paired_difference([1.0, float("nan")], [1.0, 2.0])
+
+
+def test_compare_pairs_by_capture_and_names_bad_files(tmp_path):
+    cp = _module()
+    base, cand = tmp_path / "base.csv", tmp_path / "cand.csv"
+    _write(base, [
+        {"preset": "labs", "variant": "default", "source": "bench", "capture": "a",
+         "area_mape": "4"},
+        {"preset": "labs", "variant": "default", "source": "bench", "capture": "b",
+         "area_mape": "6"},
+        {"preset": "labs", "variant": "other", "source": "bench", "capture": "a",
+         "area_mape": "99"},
+        {"preset": "offices", "variant": "default", "source": "bench", "capture": "c",
+         "area_mape": "1"},
+    ])
+    # in another order, one capture missing, one extra
+    _write(cand, [
+        {"preset": "labs", "variant": "default", "source": "bench", "capture": "b",
+         "area_mape": "3"},
+        {"preset": "labs", "variant": "default", "source": "bench", "capture": "a",
+         "area_mape": "5"},
+        {"preset": "labs", "variant": "default", "source": "bench", "capture": "z",
+         "area_mape": "7"},
+    ])
+    out = tmp_path / "res" / "cmp"
+    assert cp.main([str(base), str(cand), "--out", str(out)]) == 0
+    rows = list(csv.DictReader(open(out.with_suffix(".csv"))))
+    assert [r["preset"] for r in rows] == ["labs"]  # offices has no pair
+    r = rows[0]
+    # pairs a: 4 -> 5, b: 6 -> 3; differences +1, -3: mean -1, se 2
+    assert (int(r["captures"]), float(r["diff"]), float(r["se"])) == (2, -1.0, 2.0)
+    assert (int(r["better"]), int(r["worse"])) == (1, 1)
+    assert "2 captures in only one file" in out.with_suffix(".md").read_text()
+    with pytest.raises(SystemExit, match="exists"):
+        cp.main([str(base), str(cand), "--out", str(out)])
+    with pytest.raises(SystemExit, match="no rows of variant 'nope'"):
+        cp.main([str(base), str(cand), "--variant", "nope", "--out", str(tmp_path / "x")])
+    with pytest.raises(SystemExit, match="missing column"):
+        cp.main([str(base), str(cand), "--metric", "aspect_mape", "--out", str(tmp_path / "y")])
+    bad = tmp_path / "bad.csv"
+    _write(bad, [{"preset": "labs", "variant": "default", "source": "bench", "capture": "a",
+                  "area_mape": "n/a"}])
+    with pytest.raises(SystemExit, match=r"bad.csv, line 2: area_mape 'n/a' is not a number"):
+        cp.main([str(bad), str(cand), "--out", str(tmp_path / "w")])
