@@ -19,8 +19,8 @@ import sys
 from pathlib import Path
 
 PRESETS = ("classrooms", "offices", "labs")
-COLUMNS = ("preset", "captures", "base", "cand", "diff", "se", "ci95_low", "ci95_high",
-           "better", "worse")
+COLUMNS = ("preset", "captures", "base", "base_sd", "cand", "diff", "se", "ci95_low",
+           "ci95_high", "better", "worse")
 
 
 def load_rows(path: Path, variant: str, metric: str) -> dict[tuple[str, str], float]:
@@ -70,7 +70,8 @@ def compare(base: dict, cand: dict) -> list[dict]:
             continue
         d = paired_difference([base[k] for k in keys], [cand[k] for k in keys])
         rows.append({"preset": preset, "captures": d.n, "base": d.base_mean,
-                     "cand": d.cand_mean, "diff": d.diff_mean, "se": d.diff_se,
+                     "base_sd": d.base_sd, "cand": d.cand_mean, "diff": d.diff_mean,
+                     "se": d.diff_se,
                      "ci95_low": d.ci95[0], "ci95_high": d.ci95[1], "better": d.better,
                      "worse": d.worse})
     return rows
@@ -89,16 +90,18 @@ def _markdown(rows: list[dict], args: argparse.Namespace, unpaired: int) -> str:
         f"`{cand_variant}`); metric `{args.metric}`, per capture, paired by preset and capture "
         f"({unpaired} captures in only one file left out).",
         "",
-        "diff: candidate - baseline, mean over the paired captures, with its standard error and "
-        "95 % t interval; better / worse: captures where the candidate's value is lower / "
-        "higher.",
+        "baseline s.d.: the baseline's sample standard deviation over the captures (how much "
+        "they differ among themselves); diff: candidate - baseline, mean over the paired "
+        "captures, with its standard error and 95 % t interval; better / worse: captures where "
+        "the candidate's value is lower / higher.",
         "",
-        "| preset | captures | baseline | candidate | diff | s.e. | 95 % interval | better "
-        "| worse |",
-        "| --- | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: |",
+        "| preset | captures | baseline | baseline s.d. | candidate | diff | s.e. | 95 % interval "
+        "| better | worse |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- | ---: | ---: |",
     ]
     for r in rows:
-        lines.append(f"| {r['preset']} | {r['captures']} | {r['base']:.2f} | {r['cand']:.2f} | "
+        lines.append(f"| {r['preset']} | {r['captures']} | {r['base']:.2f} | "
+                     f"{r['base_sd']:.2f} | {r['cand']:.2f} | "
                      f"{r['diff']:+.2f} | {r['se']:.2f} | {r['ci95_low']:+.2f} .. "
                      f"{r['ci95_high']:+.2f} | {r['better']} | {r['worse']} |")
     return "\n".join(lines) + "\n"

@@ -169,6 +169,8 @@ class PairedDifference:
     Attributes:
         n: captures paired.
         base_mean, cand_mean: the two means (the metric's unit, e.g. % area MAPE).
+        base_sd: the baseline's sample standard deviation over the captures (nan for n < 2):
+            how much the captures differ among themselves.
         diff_mean: mean of the per-capture differences (candidate - baseline).
         diff_se: its standard error, ``std(d, ddof=1) / sqrt(n)`` (nan for n < 2).
         ci95: (low, high) two-sided 95 % t interval of ``diff_mean`` (nan for n < 2).
@@ -178,6 +180,7 @@ class PairedDifference:
     n: int
     base_mean: float
     cand_mean: float
+    base_sd: float
     diff_mean: float
     diff_se: float
     ci95: tuple[float, float]
@@ -221,9 +224,10 @@ def paired_difference(base: ArrayLike, cand: ArrayLike) -> PairedDifference:
     if n > 1:
         se = float(d.std(ddof=1) / np.sqrt(n))
         half = float(stats.t.ppf(0.975, n - 1)) * se
+        sd = float(a.std(ddof=1))
     else:
-        se = half = float("nan")
+        se = half = sd = float("nan")
     m = float(d.mean())
     return PairedDifference(n=n, base_mean=float(a.mean()), cand_mean=float(b.mean()),
-                            diff_mean=m, diff_se=se, ci95=(m - half, m + half),
+                            base_sd=sd, diff_mean=m, diff_se=se, ci95=(m - half, m + half),
                             better=int((d < 0).sum()), worse=int((d > 0).sum()))

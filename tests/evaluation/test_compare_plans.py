@@ -31,11 +31,13 @@ def test_paired_difference_hand_worked():
     # differences 1, 0, 2, 1: mean 1, sample sd sqrt(2/3), se sqrt(2/3)/2; t(0.975, 3) = 3.1824
     d = paired_difference([4.0, 5.0, 3.0, 2.0], [5.0, 5.0, 5.0, 3.0])
     assert d.n == 4 and d.base_mean == 3.5 and d.cand_mean == 4.5 and d.diff_mean == 1.0
+    assert d.base_sd == pytest.approx(math.sqrt(5 / 3))  # 4, 5, 3, 2 about 3.5
     assert d.diff_se == pytest.approx(math.sqrt(2 / 3) / 2)
     assert d.ci95[1] - 1.0 == pytest.approx(3.182446 * math.sqrt(2 / 3) / 2, rel=1e-5)
     assert (d.better, d.worse) == (0, 3)
     one = paired_difference([2.0], [1.0])
-    assert one.diff_mean == -1.0 and math.isnan(one.diff_se) and one.better == 1
+    assert one.diff_mean == -1.0 and math.isnan(one.diff_se) and math.isnan(one.base_sd)
+    assert one.better == 1
     with pytest.raises(ValueError, match="differ in length"):
         paired_difference([1.0, 2.0], [1.0])
     with pytest.raises(ValueError, match="non-finite"):
@@ -71,6 +73,7 @@ def test_compare_pairs_by_capture_and_names_bad_files(tmp_path):
     r = rows[0]
     # pairs a: 4 -> 5, b: 6 -> 3; differences +1, -3: mean -1, se 2
     assert (int(r["captures"]), float(r["diff"]), float(r["se"])) == (2, -1.0, 2.0)
+    assert float(r["base_sd"]) == pytest.approx(2**0.5)  # 4 and 6
     assert (int(r["better"]), int(r["worse"])) == (1, 1)
     assert "2 captures in only one file" in out.with_suffix(".md").read_text()
     with pytest.raises(SystemExit, match="exists"):
