@@ -16,6 +16,17 @@ SHARED_DATASETS = REPO_ROOT.parent / "shared" / "datasets"
 WIDTH, HEIGHT = 64, 48
 
 
+def load_script(relative: str):
+    """The module of a repository script (``"eval/model_plans.py"``), loaded by its path."""
+    import importlib.util
+
+    path = REPO_ROOT / relative
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 def make_capture_dict(rooms: dict[str, int] | None = None, door_rooms=("r1",)) -> dict:
     """A capture.json object with ``rooms`` (room id -> number of corner frames)."""
     rooms = rooms or {"r1": 4, "r2": 4}

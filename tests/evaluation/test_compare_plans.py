@@ -1,22 +1,17 @@
 """eval/compare_plans.py and griha.metrics.plan.paired_difference on hand-worked values."""
 
 import csv
-import importlib.util
 import math
 
 import pytest
 
 from griha.metrics.plan import paired_difference
 
-from _helpers import REPO_ROOT
+from _helpers import load_script
 
 
 def _module():
-    spec = importlib.util.spec_from_file_location("compare_plans",
-                                                  REPO_ROOT / "eval" / "compare_plans.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("eval/compare_plans.py")
 
 
 def _write(path, rows):
@@ -25,6 +20,11 @@ def _write(path, rows):
                                            "area_mape"])
         w.writeheader()
         w.writerows(rows)
+
+
+def _row(preset, capture, value, variant="default"):
+    return {"preset": preset, "variant": variant, "source": "bench", "capture": capture,
+            "area_mape": value}
 
 
 def test_paired_difference_hand_worked():
@@ -47,25 +47,10 @@ def test_paired_difference_hand_worked():
 def test_compare_pairs_by_capture_and_names_bad_files(tmp_path):
     cp = _module()
     base, cand = tmp_path / "base.csv", tmp_path / "cand.csv"
-    _write(base, [
-        {"preset": "labs", "variant": "default", "source": "bench", "capture": "a",
-         "area_mape": "4"},
-        {"preset": "labs", "variant": "default", "source": "bench", "capture": "b",
-         "area_mape": "6"},
-        {"preset": "labs", "variant": "other", "source": "bench", "capture": "a",
-         "area_mape": "99"},
-        {"preset": "offices", "variant": "default", "source": "bench", "capture": "c",
-         "area_mape": "1"},
-    ])
+    _write(base, [_row("labs", "a", "4"), _row("labs", "b", "6"),
+                  _row("labs", "a", "99", variant="other"), _row("offices", "c", "1")])
     # in another order, one capture missing, one extra
-    _write(cand, [
-        {"preset": "labs", "variant": "default", "source": "bench", "capture": "b",
-         "area_mape": "3"},
-        {"preset": "labs", "variant": "default", "source": "bench", "capture": "a",
-         "area_mape": "5"},
-        {"preset": "labs", "variant": "default", "source": "bench", "capture": "z",
-         "area_mape": "7"},
-    ])
+    _write(cand, [_row("labs", "b", "3"), _row("labs", "a", "5"), _row("labs", "z", "7")])
     out = tmp_path / "res" / "cmp"
     assert cp.main([str(base), str(cand), "--out", str(out)]) == 0
     rows = list(csv.DictReader(open(out.with_suffix(".csv"))))
@@ -83,7 +68,6 @@ def test_compare_pairs_by_capture_and_names_bad_files(tmp_path):
     with pytest.raises(SystemExit, match="missing column"):
         cp.main([str(base), str(cand), "--metric", "aspect_mape", "--out", str(tmp_path / "y")])
     bad = tmp_path / "bad.csv"
-    _write(bad, [{"preset": "labs", "variant": "default", "source": "bench", "capture": "a",
-                  "area_mape": "n/a"}])
+    _write(bad, [_row("labs", "a", "n/a")])
     with pytest.raises(SystemExit, match=r"bad.csv, line 2: area_mape 'n/a' is not a number"):
         cp.main([str(bad), str(cand), "--out", str(tmp_path / "w")])

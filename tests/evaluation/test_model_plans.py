@@ -1,20 +1,15 @@
 """eval/model_plans.py: variant parsing and one pooled run on the bundled offices sample."""
 
 import csv
-import importlib.util
 import shutil
 
 import pytest
 
-from _helpers import REPO_ROOT
+from _helpers import REPO_ROOT, load_script
 
 
 def _module():
-    spec = importlib.util.spec_from_file_location("model_plans",
-                                                  REPO_ROOT / "eval" / "model_plans.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_script("eval/model_plans.py")
 
 
 def test_variants_name_plan_options_and_reject_unknown_keys():
