@@ -19,6 +19,7 @@ seed: ${seed}
 label_resize: centre     # label maps resized by centre-aligned nearest ("opencv": INTER_NEAREST,
                          # half a photo pixel down and right at 2x; how stages 1-11 resized
                          # their crops, their 160x120 captures were not resized)
+train_clutter: null      # synthetic clutter levels kept for training (e.g. [light, heavy]); null: all
 hidden_weight: 0.0       # > 0: extra loss weight of the wall-floor channel where furniture hides
                          # the boundary (needs depth maps: make_layout_data.py --depth)
 augment:

@@ -30,6 +30,7 @@ __all__ = [
     "LayoutDataset",
     "LayoutDataModule",
     "find_captures",
+    "synth_clutter",
     "prepare_input",
 ]
 
@@ -55,6 +56,26 @@ def find_captures(roots: list[str] | str, split: str | None = None) -> list[Path
                 found.add(base)
             found.update(p.parent for p in base.rglob("capture.json"))
     return sorted(found)
+
+
+def synth_clutter(capture_dir: Path | str) -> str:
+    """The synthetic world's clutter level of a capture (``synth.json``'s ``options.clutter``).
+
+    Raises:
+        ValueError: naming the file, when the capture has no ``synth.json`` or it records no
+            clutter level (a capture not drawn by the synthetic world).
+    """
+    import json
+
+    path = Path(capture_dir) / "synth.json"
+    try:
+        clutter = json.loads(path.read_text())["options"]["clutter"]
+    except FileNotFoundError:
+        raise ValueError(f"{path}: missing; only synthetic captures have a clutter level "
+                         "(data.train_clutter)") from None
+    except (KeyError, TypeError, json.JSONDecodeError):
+        raise ValueError(f"{path}: no options.clutter") from None
+    return str(clutter)
 
 
 def prepare_input(
@@ -370,6 +391,9 @@ class LayoutDataModule(L.LightningDataModule):
         seed: augmentation seed.
         hidden_weight: see :class:`LayoutDataset` (0: off).
         label_resize: see :class:`LayoutDataset` (also the augmentation's crops).
+        train_clutter: clutter levels of the synthetic world (``none``, ``light``,
+            ``heavy``) whose training captures are kept, read from each capture's
+            ``synth.json`` (``options.clutter``); None: every capture. Val and test keep all.
     """
 
     def __init__(
@@ -390,9 +414,11 @@ class LayoutDataModule(L.LightningDataModule):
         seed: int = 0,
         hidden_weight: float = 0.0,
         label_resize: str = "centre",
+        train_clutter: list[str] | None = None,
     ) -> None:
         super().__init__()
         self.roots = list(roots)
+        self.train_clutter = None if train_clutter is None else tuple(train_clutter)
         self.splits = tuple(splits)
         self.kw = dict(input_size=tuple(input_size), lines=lines, boundary_sigma=boundary_sigma,
                        corner_sigma=corner_sigma, cache=cache, seed=seed,
@@ -412,6 +438,12 @@ class LayoutDataModule(L.LightningDataModule):
                     f"no capture folders under {self.roots} / {split!r} (data.roots); make the "
                     f"synthetic dataset first or point data.roots at contract captures"
                 )
+            if split == self.splits[0] and self.train_clutter is not None:
+                caps = [c for c in caps if synth_clutter(c) in self.train_clutter]
+                if not caps:
+                    raise FileNotFoundError(
+                        f"no training capture under {self.roots} has a clutter level in "
+                        f"{list(self.train_clutter)} (data.train_clutter)")
             ds = LayoutDataset(caps, augment=augment, max_items=self.max_items[split], **self.kw)
             if len(ds) == 0:
                 raise FileNotFoundError(f"captures under {self.roots}/{split} have no layouts")
