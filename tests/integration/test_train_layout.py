@@ -45,6 +45,11 @@ def _cfg(tmp_path, synth_root, overrides):
 def test_fast_dev_run(tmp_path, synth_root, exp):
     overrides = ([f"+exp={exp}"] if exp else []) + TINY + ["trainer.fast_dev_run=true"]
     cfg = _cfg(tmp_path, synth_root, overrides)
+    if cfg.data.get("train_clutter"):
+        # the box captures are not the synthetic world's (no synth.json clutter level); the
+        # filter itself: tests/data/test_layout_datamodule.py
+        overrides = [*overrides, "data.train_clutter=null"]
+        cfg = _cfg(tmp_path, synth_root, overrides)
     if cfg.model.get("init_weights"):
         # continued training: start from the tiny network's own weights (also exercises the
         # loading path)

@@ -1,0 +1,40 @@
+"""LayoutDataModule's training-capture filter by the synthetic world's clutter level."""
+
+import json
+
+import pytest
+
+from griha.data.layout import LayoutDataModule, synth_clutter
+from griha.data.layout_box import write_box_capture
+
+
+def _capture(path, clutter, seed):
+    write_box_capture(path, n_frames=3, size=(24, 32), seed=seed)
+    if clutter is not None:
+        (path / "synth.json").write_text(json.dumps({"options": {"clutter": clutter}}))
+    return path
+
+
+def test_train_clutter_keeps_the_named_levels_in_training_only(tmp_path):
+    root = tmp_path / "synth" / "offices"
+    for i, clutter in enumerate(("none", "light", "heavy")):
+        _capture(root / "train" / f"f{i}", clutter, i)
+        _capture(root / "val" / f"f{i}", clutter, 10 + i)
+    kw = dict(roots=[str(tmp_path / "synth" / "*")], input_size=(24, 32), cache=False)
+    dm = LayoutDataModule(train_clutter=["light", "heavy"], **kw)
+    train, val = dm._dataset("train", None), dm._dataset("val", None)
+    assert {cap.root.name for cap, _ in train.items} == {"f1", "f2"}
+    assert len(train) == 6 and len(val) == 9  # 3 frames per capture; val keeps every level
+    assert len(LayoutDataModule(**kw)._dataset("train", None)) == 9
+    with pytest.raises(FileNotFoundError, match=r"\['tidy'\] \(data.train_clutter\)"):
+        LayoutDataModule(train_clutter=["tidy"], **kw)._dataset("train", None)
+    assert synth_clutter(root / "train" / "f1") == "light"
+
+
+def test_synth_clutter_names_the_file_it_lacks(tmp_path):
+    cap = _capture(tmp_path / "c", None, 0)
+    with pytest.raises(ValueError, match=r"c/synth.json: missing"):
+        synth_clutter(cap)
+    (cap / "synth.json").write_text(json.dumps({"generator": "x"}))
+    with pytest.raises(ValueError, match=r"c/synth.json: no options.clutter"):
+        synth_clutter(cap)
