@@ -34,6 +34,8 @@ import torch
 from numpy.typing import NDArray
 from torch.utils.data import ConcatDataset, DataLoader, Dataset
 
+from griha.data.resample import RESIZES, check_resize, resize_map
+
 try:  # lightning is a dependency, but keep the datasets importable without it
     from lightning.pytorch import LightningDataModule
 except ImportError:  # pragma: no cover
@@ -62,12 +64,13 @@ SEVEN_SCENES_SPLIT: dict[str, tuple[int, int]] = {
 _FRAME_RE = re.compile(r"frame-(\d+)\.color\.(jpg|png)$")
 
 
-#: How depth maps are brought to the network's size: ``"centre"``, centre-aligned nearest
-#: neighbour; ``"opencv"``, OpenCV's ``INTER_NEAREST`` (the first source pixel of each block:
-#: the depth ``(scale - 1) / 2`` source pixels below and right of the area-resized photo at an
-#: integer factor; how the bundled depth weights trained: 7-Scenes' 640x480 frames at 160x120
-#: 1.5 px off, the synthetic world's 320x240 captures 0.5 px, its 160x120 ones not resized).
-DEPTH_RESIZES = ("centre", "opencv")
+#: How depth maps are brought to the network's size (:data:`griha.data.resample.RESIZES`):
+#: ``"centre"``, centre-aligned nearest neighbour; ``"opencv"``, OpenCV's ``INTER_NEAREST``
+#: (the first source pixel of each block: the depth ``(scale - 1) / 2`` source pixels below
+#: and right of the area-resized photo at an integer factor; how the bundled depth weights
+#: trained: 7-Scenes' 640x480 frames at 160x120 1.5 px off, the synthetic world's 320x240
+#: captures 0.5 px, its 160x120 ones not resized).
+DEPTH_RESIZES = RESIZES
 
 
 def resize_pair(
@@ -88,16 +91,12 @@ def resize_pair(
     """
     import cv2
 
-    from griha.data.resample import resize_nearest
-
-    if depth_resize not in DEPTH_RESIZES:
-        raise ValueError(f"depth_resize: expected one of {DEPTH_RESIZES}, got {depth_resize!r}")
+    check_resize(depth_resize, "depth_resize")
     w, h = (image.shape[1], image.shape[0]) if size is None else (int(size[0]), int(size[1]))
     if image.shape[:2] != (h, w):
         image = cv2.resize(image, (w, h), interpolation=cv2.INTER_AREA)
     if depth is not None and depth.shape != (h, w):
-        depth = (resize_nearest(depth, (h, w)) if depth_resize == "centre"
-                 else cv2.resize(depth, (w, h), interpolation=cv2.INTER_NEAREST))
+        depth = resize_map(depth, (h, w), depth_resize)
     return image, depth
 
 
@@ -150,10 +149,7 @@ class _DepthBase(Dataset):
         focal_norm: float | None = None,
         depth_resize: str = "centre",
     ) -> None:
-        if depth_resize not in DEPTH_RESIZES:
-            raise ValueError(f"depth_resize: expected one of {DEPTH_RESIZES}, "
-                             f"got {depth_resize!r}")
-        self.depth_resize = depth_resize
+        self.depth_resize = check_resize(depth_resize, "depth_resize")
         self.focal_norm = None if focal_norm is None else float(focal_norm)
         self.image_size = None if image_size is None else (int(image_size[0]), int(image_size[1]))
         if augment is True:

@@ -20,8 +20,8 @@ import torch
 from numpy.typing import NDArray
 from torch.utils.data import DataLoader, Dataset
 
-from griha.data.layout_targets import layout_targets, resize_labels
-from griha.data.resample import nearest_indices
+from griha.data.layout_targets import layout_targets
+from griha.data.resample import check_resize, nearest_indices, resize_map
 
 __all__ = [
     "IMAGE_MEAN",
@@ -104,27 +104,6 @@ def prepare_input(
     return np.ascontiguousarray(x, dtype=np.float32)
 
 
-LABEL_RESIZES = ("centre", "opencv")
-
-
-def _resize_label_map(labels: NDArray[np.uint8], size: tuple[int, int], how: str
-                      ) -> NDArray[np.uint8]:
-    """A label map resized to ``size`` = (H, W) as ``how`` says.
-
-    ``"centre"``: centre-aligned nearest (:func:`~griha.data.layout_targets.resize_labels`);
-    ``"opencv"``: OpenCV's ``INTER_NEAREST``, which moves boundaries half a source pixel down
-    and right at 2x (how layout stages 1-11 were trained).
-    """
-    import cv2
-
-    if how == "centre":
-        return resize_labels(labels, size)
-    if how == "opencv":
-        return cv2.resize(np.ascontiguousarray(labels), (size[1], size[0]),
-                          interpolation=cv2.INTER_NEAREST)
-    raise ValueError(f"label_resize: expected one of {LABEL_RESIZES}, got {how!r}")
-
-
 @dataclass
 class Augment:
     """Layout-preserving augmentation of a photo and its label map (same size).
@@ -187,8 +166,7 @@ class Augment:
             u0, v0 = int(rng.integers(0, w - cw + 1)), int(rng.integers(0, h - ch + 1))
             image = cv2.resize(np.ascontiguousarray(image[v0:v0 + ch, u0:u0 + cw]), (w, h),
                                interpolation=cv2.INTER_LINEAR)
-            labels = _resize_label_map(labels[v0:v0 + ch, u0:u0 + cw], (h, w),
-                                       self.label_resize)
+            labels = resize_map(labels[v0:v0 + ch, u0:u0 + cw], (h, w), self.label_resize)
         if self.rotate_deg > 0:
             angle = rng.uniform(-self.rotate_deg, self.rotate_deg)
             t = np.deg2rad(abs(angle))
@@ -274,10 +252,7 @@ class LayoutDataset(Dataset):
     ) -> None:
         from griha.io import read_capture
 
-        if label_resize not in LABEL_RESIZES:
-            raise ValueError(f"label_resize: expected one of {LABEL_RESIZES}, got "
-                             f"{label_resize!r}")
-
+        check_resize(label_resize, "label_resize")
         self.items = []
         for cap_dir in captures:
             cap = read_capture(cap_dir, check_files=False)
@@ -318,7 +293,7 @@ class LayoutDataset(Dataset):
         h, w = self.input_size
         hidden = self._hidden_columns(cap, frame, labels) if self.hidden_weight > 0 else None
         image = cv2.resize(image, (w, h), interpolation=cv2.INTER_AREA)
-        labels = _resize_label_map(labels, (h, w), self.label_resize)
+        labels = resize_map(labels, (h, w), self.label_resize)
         if hidden is not None:
             # carried through the geometric augmentation in the label map's top bit
             cols = hidden[nearest_indices(len(hidden), w)]

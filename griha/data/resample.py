@@ -16,7 +16,12 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["nearest_indices", "resize_nearest"]
+__all__ = ["RESIZES", "check_resize", "nearest_indices", "resize_map", "resize_nearest"]
+
+#: How a training target map is brought to the network's size: ``"centre"``
+#: (:func:`resize_nearest`) or ``"opencv"`` (OpenCV's ``INTER_NEAREST``, the first pixel of each
+#: block, as the bundled weights were trained).
+RESIZES = ("centre", "opencv")
 
 
 def nearest_indices(n_src: int, n_dst: int) -> NDArray[np.int64]:
@@ -71,3 +76,24 @@ def resize_nearest(a: NDArray, size: tuple[int, int]) -> NDArray:
     if h < 1 or w < 1:
         raise ValueError(f"size: expected (H, W) >= 1, got {tuple(size)!r}")
     return arr[nearest_indices(arr.shape[0], h)][:, nearest_indices(arr.shape[1], w)]
+
+
+def check_resize(how: str, name: str) -> str:
+    """``how`` if it is one of :data:`RESIZES`, else a ValueError naming the option ``name``."""
+    if how not in RESIZES:
+        raise ValueError(f"{name}: expected one of {RESIZES}, got {how!r}")
+    return how
+
+
+def resize_map(a: NDArray, size: tuple[int, int], how: str = "centre") -> NDArray:
+    """A label or depth map resized to ``size`` = (H, W) as ``how`` (:data:`RESIZES`) says.
+
+    ``"centre"``: :func:`resize_nearest`; ``"opencv"``: OpenCV's ``INTER_NEAREST`` (edges
+    ``(scale - 1) / 2`` source pixels down and right at an integer factor).
+    """
+    if check_resize(how, "resize") == "centre":
+        return resize_nearest(a, size)
+    import cv2
+
+    return cv2.resize(np.ascontiguousarray(a), (int(size[1]), int(size[0])),
+                      interpolation=cv2.INTER_NEAREST)

@@ -169,6 +169,8 @@ class LayoutPredictor:
             boundary = boundary.cpu().numpy()
             corner = corner.cpu().numpy()
             probs = probs.cpu().numpy()
+            # mirrored and averaged maps lie as far left as right of the content
+            offset = (0.0 if self.flip_tta else self.map_offset, self.map_offset)
             for k, im in enumerate(chunk):
                 anchor = {"corner": corner[k], "floor_anchor": self.floor_anchor,
                           "ceiling_anchor": self.ceiling_anchor,
@@ -178,8 +180,6 @@ class LayoutPredictor:
                     fitted = select_layout(boundary[k], probs[k], self.type_fit_weight, **anchor)
                 else:
                     fitted = fit_layout(boundary[k], None, **anchor)
-                # mirrored and averaged maps lie as far left as right of the content
-                offset = (0.0 if self.flip_tta else self.map_offset, self.map_offset)
                 out.append(LayoutPrediction(fitted.label_map(im.shape[:2], offset), boundary[k],
                                             corner[k], probs[k], fitted))  # fmt: skip
         return out
