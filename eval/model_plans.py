@@ -14,8 +14,9 @@ floors that ``eval/tables.py`` cached) and runs the pipeline in-process on each,
 (``ceiling_depth_check``; ``--depth oracle``: the capture's depth files) and no doors (doors do
 not move rooms), once per variant. A variant is ``NAME`` or ``NAME:KEY=VALUE,KEY=VALUE`` with
 :class:`griha.pipeline.PlanOptions` fields (values parsed as Python literals, ``true`` /
-``false`` / ``none`` accepted). ``--poses true`` replaces every photo's pose by the true pose
-that the capture's ``synth.json`` records: the error left is what the layout network alone
+``false`` / ``none`` accepted; ``ceiling_height=truth``: the mean true height of the
+capture's rooms, from its ground truth). ``--poses true`` replaces every photo's pose by the
+true pose that the capture's ``synth.json`` records: the error left is what the layout network alone
 costs (with ``floor=capture`` nothing is calibrated), the difference to ``--poses capture``
 what the pose drift adds after the back end's corrections. Writes ``<out>.csv`` (one row per
 capture and variant) and ``<out>.md`` (mean, median and 90th percentile per preset and
@@ -92,6 +93,17 @@ def _height_drift(capture, truth) -> dict[str, float]:
             for room in capture.rooms}
 
 
+def _true_ceiling(capture, cap_dir) -> float:
+    """The mean true ceiling height (metres) of the capture's rooms, from its ground truth
+    (the synthetic world writes each room's ``height``), for ``ceiling_height=truth``."""
+    gt = capture.ground_truth
+    heights = [r.extra.get("height") for r in gt.rooms] if gt is not None else []
+    if not heights or any(not isinstance(h, (int, float)) for h in heights):
+        raise SystemExit(f"{cap_dir}/ground_truth.json: ceiling_height=truth needs a numeric "
+                         "'height' for every room")
+    return float(np.mean(heights))
+
+
 def main(argv: list[str] | None = None) -> int:
     from tqdm import tqdm
 
@@ -142,6 +154,8 @@ def main(argv: list[str] | None = None) -> int:
                 drift = {room: 0.0 for room in drift}
             done: dict = {}  # stage 1's inputs (the network's layouts) by what it reads
             for name, opts in variants:
+                if opts.get("ceiling_height") == "truth":
+                    opts = {**opts, "ceiling_height": _true_ceiling(capture, cap_dir)}
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
                     options = PlanOptions(**opts)

@@ -580,6 +580,23 @@ class PlanOptions:
             floor in front of it (worse), moving unpaired hidden feet out by the depth ratio
             (labs 6.43 %, offices 15.31 %).
         ceiling_depth_tolerance: ``ceiling_depth_check``: relative distance, see there.
+        ceiling_height: floor-plane: metres, a known ceiling height above the floor for every
+            room (a tape measure, a building's drawings), used instead of the height each
+            room's floor/ceiling pairs measure (``ceiling_rescue``, ``ceiling_fill``,
+            ``ceiling_refine``; the photos' own heights of ``ceiling_level`` are still
+            measured). None (default): measured. An upper bound of what a better measured
+            height is worth, the true mean height of each capture's rooms
+            (``python eval/model_plans.py --splits none --bench
+            data/generated/heldout30/320x240 --variant default --variant
+            truth:ceiling_height=truth``, 30 held-out floors per preset,
+            ``results/model_plans_true_ceiling*_heldout30.md``, ``eval/compare_plans.py``):
+            with the capture's drifting poses area MAPE 5.18 / 5.74 / 5.53 -> 5.64 / 5.83 /
+            5.38 % (classrooms / offices / labs; paired +0.46 +- 0.51 / +0.09 +- 0.08 /
+            -0.15 +- 0.68, none resolved; the calibration's height error 2.9 / 1.9 / 2.6 ->
+            5.5 / 2.1 / 3.7 cm), with the true poses (``--poses true``) 4.31 / 5.16 / 5.75 ->
+            3.47 / 5.20 / 3.46 %. The measured height carries the drift that the floor
+            calibration then removes from walls and ceiling alike; a true one does not, so it
+            pays only where the camera heights are right too.
         ceiling_quantile: floor-plane, where the room's ceiling height is measured: that
             quantile of the room's floor/ceiling pairs, or ``"mode"``, their mode
             (:func:`~griha.geometry.ceiling.room_ceiling_height`). A learned wall-floor
@@ -661,6 +678,7 @@ class PlanOptions:
     ceiling_refine_guard: float | None = 0.1
     ceiling_level: bool = True
     ceiling_storey: float | None = None
+    ceiling_height: float | None = None
     ceiling_depth_check: bool = False
     ceiling_depth_tolerance: float = 0.07
     ceiling_quantile: float | Literal["mode"] = "mode"
@@ -713,6 +731,10 @@ class PlanOptions:
         if v is not None and not (isinstance(v, int) and not isinstance(v, bool) and v >= 0):
             raise ValueError("PlanOptions.notch_widen: expected a whole number of photos >= 0 "
                              f"or None, got {v!r}")
+        v = self.ceiling_height
+        if v is not None and not (isinstance(v, (int, float)) and not isinstance(v, bool)
+                                  and np.isfinite(v) and v > 0):
+            raise ValueError(f"PlanOptions.ceiling_height: expected metres > 0 or None, got {v!r}")
         for name, none_ok in (("floor_depth_sigma", True), ("floor_depth_bias", True),
                               ("camera_margin", False)):
             v = getattr(self, name)
@@ -1481,6 +1503,8 @@ def _room_ceilings(
                for room, v in per_room.items()}
     if options.ceiling_storey is not None:
         heights = storey_ceiling_heights(heights, options.ceiling_storey)
+    if options.ceiling_height is not None:
+        heights = dict.fromkeys(heights, float(options.ceiling_height))
     return ceiling, unit, heights, measuring
 
 

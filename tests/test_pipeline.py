@@ -391,6 +391,35 @@ def test_depth_keeps_feet_hidden_by_furniture_out_of_the_ceiling_height(tmp_path
             PlanOptions(ceiling_depth_tolerance=bad).resolved("floorplane", "model")
 
 
+def test_a_known_ceiling_height_replaces_the_measured_one(tmp_path):
+    """The bench of the test above hides most wall feet, so the pairs measure the ceiling
+    too low (2.60 m); told the true 2.8 m (``ceiling_height``), the rescue puts every hidden
+    foot back on its wall."""
+    from griha.geometry.runs import floor_upper_boundary
+    from griha.io import read_layout_png, write_layout_png
+
+    wide = {"width": 160, "height": 120, "focal": 80.0}
+    root = write_fixture_capture(tmp_path / "cap", square_room(), **wide, pitch=0.0)
+    for f in read_capture(root).frames:
+        if f.kind == "corner":
+            lab = read_layout_png(root / f.layout)
+            for u, v in floor_upper_boundary(lab, border=0).astype(int):
+                if u > 0.3 * lab.shape[1]:
+                    lab[v + 1: v + 9, u] = lab[v, u]
+            write_layout_png(root / f.layout, lab)
+    capture = read_capture(root)
+    base = {"resplit_walls": True, "ceiling_rescue": True, "wall_support": "consensus"}
+    measured = make_plan(capture, options=PlanOptions(**base))
+    known = make_plan(capture, options=PlanOptions(**base, ceiling_height=2.8))
+    assert measured.rooms[0].ceiling_height < 2.7
+    assert known.rooms[0].ceiling_height == 2.8
+    assert _score(measured, root).area_mape > 20.0
+    assert _score(known, root).area_mape < 1.0
+    for bad in (0.0, -2.5, float("nan"), True, "2.8"):
+        with pytest.raises(ValueError, match="PlanOptions.ceiling_height"):
+            PlanOptions(ceiling_height=bad).resolved("floorplane", "model")
+
+
 def test_depth_check_without_a_depth_model_is_skipped_with_a_warning(square, monkeypatch):
     """Learned layouts with the depth network missing: the plan is made, the check skipped."""
     import griha.pipeline as pipeline

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from griha.data.resample import resize_nearest
 from griha.io import _check as chk
 from griha.io.errors import CaptureError, ErrorCollector
 
@@ -229,7 +230,8 @@ class Capture:
         A depth file of another size but the image's aspect ratio (a phone's depth API
         writes depth at a lower resolution than the photo's) covers the same view; it is
         resampled to the image's size, bilinearly where all the pixels interpolated between
-        have a value, by nearest neighbour elsewhere (0, no value, is never blended in).
+        have a value, elsewhere by the pixel nearest each output pixel's centre
+        (:func:`griha.data.resample.resize_nearest`; 0, no value, is never blended in).
 
         Raises:
             CaptureError: when the frame has no ``depth`` file.
@@ -242,8 +244,7 @@ class Capture:
             smooth = cv2.resize(depth, size, interpolation=cv2.INTER_LINEAR)
             full = cv2.resize((depth > 0).astype(np.float32), size,
                               interpolation=cv2.INTER_LINEAR) > 1.0 - 1e-6
-            depth = np.where(full, smooth,
-                             cv2.resize(depth, size, interpolation=cv2.INTER_NEAREST))
+            depth = np.where(full, smooth, resize_nearest(depth, size[::-1]))
         return depth
 
     def _stored_size(self, frame: Frame) -> tuple[int, int]:

@@ -54,3 +54,20 @@ def test_true_poses_run_is_marked_and_needs_synth_json(tmp_path):
 
     with pytest.raises(CaptureError, match="synth.json"):
         mp.main(args)
+
+
+def test_true_ceiling_is_the_mean_of_the_ground_truth_rooms_heights(tmp_path):
+    """``ceiling_height=truth``: the mean ``height`` of the ground truth's rooms; a ground
+    truth without them is an error that names the file."""
+    from types import SimpleNamespace
+
+    mp = _module()
+
+    def capture(*heights):
+        rooms = [SimpleNamespace(extra={} if h is None else {"height": h}) for h in heights]
+        return SimpleNamespace(ground_truth=SimpleNamespace(rooms=rooms))
+
+    assert mp._true_ceiling(capture(2.8, 3.0), tmp_path) == pytest.approx(2.9)
+    for bad in (capture(2.8, None), SimpleNamespace(ground_truth=None), capture()):
+        with pytest.raises(SystemExit, match="ground_truth.json: ceiling_height=truth"):
+            mp._true_ceiling(bad, tmp_path)

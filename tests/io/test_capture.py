@@ -150,7 +150,10 @@ def test_a_depth_map_at_a_lower_resolution_is_read_at_the_image_size(broken_capt
     assert depth[:, :40].min() == pytest.approx(1.0) and depth[0, 40:].max() <= 4.0 + 1e-3
     hole = depth[30:, 52:]  # nearest to the 0 pixels: 0, never between 0 and a value
     assert np.all((hole == 0) | (hole >= 3.0))
-    assert (depth[24:, 48:] == 0).mean() > 0.7
+    # the hole covers exactly the photo pixels whose centres lie in it (4x: rows 24-47,
+    # columns 48-63), no fewer and no more
+    assert (depth[24:, 48:] == 0).all()
+    assert (depth[:24] > 0).all() and (depth[:, :48] > 0).all()
 
 
 def test_all_problems_reported_at_once(broken_capture):
