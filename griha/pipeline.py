@@ -346,6 +346,16 @@ class PlanOptions:
             3.90 / 4.08 / 3.99, 3.74 / 3.80 / 3.71, 5.00 / 5.53 / 5.15 %; held-out floors
             3.89 / 4.51 / 4.17, 4.79 / 3.68 / 4.07, 7.41 / 7.83 / 7.55 % (offices' rooms too
             large there by +2.8 % with outer, +0.9 % with mean): outer stays.
+        wall_outer_gap: floor-plane with ``wall_photo_offset="outer"``: metres, a photo's
+            runs within this distance inside its outer run are averaged with it (one wall
+            foot seen in pieces, whose farthest piece is farthest by noise); None (default):
+            the outer run alone. On 30 held-out floors per preset the offices' rooms come
+            out 2.4 % too large on average (``"mean"``: 0.7 %, but worse in classrooms and
+            labs); on the selection set (``python eval/model_plans.py --splits train val
+            --limit 30 --variant default --variant g10:wall_outer_gap=0.1 --variant
+            g20:wall_outer_gap=0.2``, ``results/model_plans_outer_gap_trainval.md``) area
+            MAPE 4.02 / 3.75 / 4.93 -> 4.05 / 3.77 / 4.94 % (0.1) and 3.99 / 3.79 / 5.22 %
+            (0.2), classrooms / offices / labs: no gain, off.
         wall_range_power: floor-plane: a wall's photos weigh ``(1 + r^2)^(-p/2)`` by their
             distance ``r`` from it (:func:`~griha.geometry.walls.fit_room_rectangle`'s
             ``range_power``; 0, the default: equally). Selection set (35 captures per preset,
@@ -698,6 +708,7 @@ class PlanOptions:
     corner_ray_sd: float = 0.01
     corner_wall_sd: float = 0.05
     wall_photo_offset: Literal["mean", "outer"] | float = "outer"
+    wall_outer_gap: float | None = None
     wall_range_power: float = 0.0
     floor_range_power: float = 0.0
     layout_type_fit: float | None = None
@@ -736,7 +747,7 @@ class PlanOptions:
                                   and np.isfinite(v) and v > 0):
             raise ValueError(f"PlanOptions.ceiling_height: expected metres > 0 or None, got {v!r}")
         for name, none_ok in (("floor_depth_sigma", True), ("floor_depth_bias", True),
-                              ("camera_margin", False)):
+                              ("camera_margin", False), ("wall_outer_gap", True)):
             v = getattr(self, name)
             if (v is not None or not none_ok) and not (
                     isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
@@ -1968,6 +1979,7 @@ def solve_rooms(
                                 corner_adjust=bool(options.corner_adjust),
                                 ray_sd=options.corner_ray_sd, wall_sd=options.corner_wall_sd,
                                 photo_offset=options.wall_photo_offset,
+                                outer_gap=options.wall_outer_gap,
                                 range_power=options.wall_range_power,
                                 cameras=([world_to_plan(f.pose.t)
                                           for f in capture.frames_of(room, "corner")]

@@ -208,6 +208,7 @@ def fit_room_rectangle(
     range_power: float = 0.0,
     cameras: ArrayLike | None = None,
     camera_margin: float = 0.3,
+    outer_gap: float | None = None,
 ) -> RoomFit:
     """Fit a rectangular room to all of its photos' wall segments together.
 
@@ -265,6 +266,10 @@ def fit_room_rectangle(
             wrong wall) moves out to ``camera_margin`` metres beyond the farthest one, with
             a warning: the true wall lies at least there.
         camera_margin: metres, see ``cameras``.
+        outer_gap: metres or None: a photo's outer run (``photo_offset``) is averaged with
+            its runs that lie within this distance inside it (one wall foot seen in pieces,
+            whose farthest piece is the farthest by noise), while runs farther in (the foot
+            of furniture) are still passed over. None: the outer run alone.
 
     Returns:
         The :class:`RoomFit`.
@@ -272,6 +277,9 @@ def fit_room_rectangle(
     Raises:
         RoomFitError: when a side of the room has no wall (the message names it).
     """
+    if outer_gap is not None and not (isinstance(outer_gap, (int, float))
+                                      and np.isfinite(outer_gap) and outer_gap >= 0):
+        raise ValueError(f"outer_gap: expected metres >= 0 or None, got {outer_gap!r}")
     if isinstance(photo_offset, str):
         if photo_offset not in ("mean", "outer"):
             raise ValueError(f"photo_offset: expected 'mean', 'outer' or a number in [0, 1], "
@@ -349,6 +357,9 @@ def fit_room_rectangle(
                 per_frame.setdefault(segs[k].frame, []).append((float(offs[k]), r_k))
             pick = [(max if side > 0 else min)(v, key=lambda t: t[0])
                     for v in per_frame.values()]
+            if outer_gap is not None:  # the outer run with the runs just inside it
+                pick = [tuple(np.mean([t for t in v if abs(t[0] - o[0]) <= outer_gap], axis=0))
+                        for v, o in zip(per_frame.values(), pick, strict=True)]
             mean_vals = np.array([np.mean([t[0] for t in v]) for v in per_frame.values()])
             vals = (1.0 - outer_share) * mean_vals + outer_share * np.array([t[0] for t in pick])
             if outer_share == 1.0:

@@ -91,6 +91,23 @@ def test_a_photo_with_a_run_in_front_of_its_wall_counts_its_outer_run(support):
             fit_room_rectangle(segs, 0.0, photo_offset=bad)
 
 
+@pytest.mark.parametrize("support", ["points", "consensus"])
+def test_runs_within_the_outer_gap_are_averaged_with_the_outer_run(support):
+    # photo 0's desk run at x = 3.9 lies 0.1 m inside its wall run at x = 4.0: a gap of
+    # 0.15 m averages the two (3.95, with photo 1's 4.0: 3.975), one of 0.05 m keeps 4.0
+    segs = _segments()
+    desk = segment_from_points("f0", 9, _wall((3.9, 0.5), (3.9, 1.5)), np.array([2.0, 1.5]))
+    wide = fit_room_rectangle(segs + [desk], 0.0, support=support, photo_offset="outer",
+                              outer_gap=0.15)
+    assert wide.polygon[:, 0].max() == pytest.approx((3.95 + 4.0) / 2)
+    narrow = fit_room_rectangle(segs + [desk], 0.0, support=support, photo_offset="outer",
+                                outer_gap=0.05)
+    assert narrow.polygon[:, 0].max() == pytest.approx(4.0)
+    for bad in (-0.1, float("nan"), "0.1"):
+        with pytest.raises(ValueError, match="outer_gap"):
+            fit_room_rectangle(segs, 0.0, outer_gap=bad)
+
+
 def test_rotated_frame():
     theta = np.radians(17)
     R = np.array([[np.cos(theta), -np.sin(theta)], [np.sin(theta), np.cos(theta)]])
