@@ -318,21 +318,29 @@ def test_too_few_edges_fall_back_to_the_boundaries(square):
     assert res.plan.room("room").area == pytest.approx(12.0, rel=0.005)
 
 
-def test_ceiling_rescues_a_wall_floor_boundary_hidden_by_furniture(tmp_path):
-    """A bench hides the foot of the right-hand wall in every corner photo (8 rows of floor
-    labelled wall): the rescue moves those points out to the wall the ceiling shows."""
+def _bench_capture(tmp_path, start: float):
+    """The square room photographed level (floor and ceiling in view), with a bench that
+    hides the wall's foot (8 rows of floor labelled wall) right of ``start`` (a fraction of
+    the width) in every corner photo. Returns the capture folder."""
     from griha.geometry.runs import floor_upper_boundary
     from griha.io import read_layout_png, write_layout_png
 
-    wide = {"width": 160, "height": 120, "focal": 80.0}  # level photos see floor and ceiling
+    wide = {"width": 160, "height": 120, "focal": 80.0}
     root = write_fixture_capture(tmp_path / "cap", square_room(), **wide, pitch=0.0)
     for f in read_capture(root).frames:
         if f.kind == "corner":
             lab = read_layout_png(root / f.layout)
             for u, v in floor_upper_boundary(lab, border=0).astype(int):
-                if u > 0.5 * lab.shape[1]:
+                if u > start * lab.shape[1]:
                     lab[v + 1: v + 9, u] = lab[v, u]
             write_layout_png(root / f.layout, lab)
+    return root
+
+
+def test_ceiling_rescues_a_wall_floor_boundary_hidden_by_furniture(tmp_path):
+    """A bench hides the foot of the right-hand wall in every corner photo (8 rows of floor
+    labelled wall): the rescue moves those points out to the wall the ceiling shows."""
+    root = _bench_capture(tmp_path, 0.5)
     capture = read_capture(root)
     runs = {on: make_plan(capture, options=PlanOptions(resplit_walls=True, ceiling_rescue=on,
                                                        wall_support="consensus"))
@@ -395,18 +403,7 @@ def test_a_known_ceiling_height_replaces_the_measured_one(tmp_path):
     """The bench of the test above hides most wall feet, so the pairs measure the ceiling
     too low (2.60 m); told the true 2.8 m (``ceiling_height``), the rescue puts every hidden
     foot back on its wall."""
-    from griha.geometry.runs import floor_upper_boundary
-    from griha.io import read_layout_png, write_layout_png
-
-    wide = {"width": 160, "height": 120, "focal": 80.0}
-    root = write_fixture_capture(tmp_path / "cap", square_room(), **wide, pitch=0.0)
-    for f in read_capture(root).frames:
-        if f.kind == "corner":
-            lab = read_layout_png(root / f.layout)
-            for u, v in floor_upper_boundary(lab, border=0).astype(int):
-                if u > 0.3 * lab.shape[1]:
-                    lab[v + 1: v + 9, u] = lab[v, u]
-            write_layout_png(root / f.layout, lab)
+    root = _bench_capture(tmp_path, 0.3)
     capture = read_capture(root)
     base = {"resplit_walls": True, "ceiling_rescue": True, "wall_support": "consensus"}
     measured = make_plan(capture, options=PlanOptions(**base))
