@@ -18,8 +18,8 @@ costs:
   capture apps choose their own; the synthetic world's phones write 78-95);
 - ``no_floor_y``: ``floor_y`` unknown (no ARCore plane);
 - ``depth_quarter``: ``floor_y`` unknown and the depth files at a quarter of the photos'
-  width and height (every fourth pixel), as a phone's depth API writes them: the floor
-  then comes from that depth;
+  width and height (the pixel nearest each 4x4 block's centre), as a phone's depth API
+  writes them: the floor then comes from that depth;
 - ``frame_intrinsics``: the intrinsics written per frame instead of once.
 
 Photos, depth and layout maps are transformed alike (depth and layout by nearest
@@ -41,6 +41,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
+from griha.data.resample import resize_nearest
 from griha.geometry.upright import turn_raster
 from griha.io.capture import (
     Capture,
@@ -58,7 +59,7 @@ __all__ = ["VARIANTS", "write_variant"]
 
 VARIANTS = ("sideways", "portrait", "wide", "double", "phone", "jpeg", "no_floor_y",
             "depth_quarter", "frame_intrinsics")
-DEPTH_STEP = 4  # the ``depth_quarter`` variant's: every fourth pixel of each row and column
+DEPTH_STEP = 4  # ``depth_quarter``: a quarter of the rows and columns (centre-aligned nearest)
 JPEG_QUALITY = 70  # the ``jpeg`` variant's
 
 Raster = Callable[[NDArray, bool], NDArray]  # (array, is_label_or_depth) -> array
@@ -135,8 +136,8 @@ def write_variant(src: str | Path, dst: str | Path, variant: str) -> Path:
             K2, raster, box = K, (lambda a, nearest: a), (lambda b: tuple(b))
         image = _write_rasters(
             cap, f, dst, raster, jpeg=variant == "jpeg",
-            depth_raster=(lambda a: np.ascontiguousarray(
-                a[DEPTH_STEP // 2::DEPTH_STEP, DEPTH_STEP // 2::DEPTH_STEP]))
+            depth_raster=(lambda a: resize_nearest(
+                a, (a.shape[0] // DEPTH_STEP, a.shape[1] // DEPTH_STEP)))
             if variant == "depth_quarter" else None)
         doors = None if f.doors is None else tuple(
             b2 for b2 in (box(b) for b in f.doors) if b2 is not None)
