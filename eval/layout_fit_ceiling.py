@@ -19,7 +19,6 @@ import numpy as np
 
 
 def main() -> int:
-
     from griha.data.layout import find_captures
     from griha.data.layout_targets import layout_corners, layout_targets, resize_labels
     from griha.io import read_capture

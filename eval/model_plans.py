@@ -16,11 +16,11 @@ not move rooms), once per variant. A variant is ``NAME`` or ``NAME:KEY=VALUE,KEY
 :class:`griha.pipeline.PlanOptions` fields (values parsed as Python literals, ``true`` /
 ``false`` / ``none`` accepted; ``ceiling_height=truth``: the mean true height of the
 capture's rooms, from its ground truth). ``--poses true`` replaces every photo's pose by the
-true pose that the capture's ``synth.json`` records: the error left is what the layout network alone
-costs (with ``floor=capture`` nothing is calibrated), the difference to ``--poses capture``
-what the pose drift adds after the back end's corrections. Writes ``<out>.csv`` (one row per
-capture and variant) and ``<out>.md`` (mean, median and 90th percentile per preset and
-variant).
+true pose that the capture's ``synth.json`` records: the error left is what the layout network
+alone costs (with ``floor=capture`` nothing is calibrated), the difference to ``--poses
+capture`` what the pose drift adds after the back end's corrections. Writes ``<out>.csv``
+(one row per capture and variant) and ``<out>.md`` (mean, median and 90th percentile per
+preset and variant).
 """
 
 from __future__ import annotations

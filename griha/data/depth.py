@@ -34,7 +34,7 @@ import torch
 from numpy.typing import NDArray
 from torch.utils.data import ConcatDataset, DataLoader, Dataset
 
-from griha.data.resample import RESIZES, check_resize, resize_map
+from griha.data.resample import check_resize, resize_map
 
 try:  # lightning is a dependency, but keep the datasets importable without it
     from lightning.pytorch import LightningDataModule
@@ -43,7 +43,6 @@ except ImportError:  # pragma: no cover
 
 __all__ = [
     "SEVEN_SCENES_SPLIT",
-    "DEPTH_RESIZES",
     "CaptureDepthDataset",
     "DepthAugment",
     "DepthDataModule",
@@ -64,23 +63,19 @@ SEVEN_SCENES_SPLIT: dict[str, tuple[int, int]] = {
 _FRAME_RE = re.compile(r"frame-(\d+)\.color\.(jpg|png)$")
 
 
-#: How depth maps are brought to the network's size (:data:`griha.data.resample.RESIZES`):
-#: ``"centre"``, centre-aligned nearest neighbour; ``"opencv"``, OpenCV's ``INTER_NEAREST``
-#: (the first source pixel of each block: the depth ``(scale - 1) / 2`` source pixels below
-#: and right of the area-resized photo at an integer factor; how the bundled depth weights
-#: trained: 7-Scenes' 640x480 frames at 160x120 1.5 px off, the synthetic world's 320x240
-#: captures 0.5 px, its 160x120 ones not resized).
-DEPTH_RESIZES = RESIZES
-
-
 def resize_pair(
     image: NDArray[np.uint8], depth: NDArray[np.float32] | None, size: Sequence[int] | None,
     depth_resize: str = "centre",
 ) -> tuple[NDArray[np.uint8], NDArray[np.float32] | None]:
     """Resize an (H, W, 3) image (area) and its (H', W') depth (nearest) to ``size`` = (W, H).
 
-    ``size`` None keeps the image's size (depth is then brought to the image's size);
-    ``depth_resize`` is one of :data:`DEPTH_RESIZES`.
+    ``size`` None keeps the image's size (depth is then brought to the image's size).
+    ``depth_resize`` (:data:`griha.data.resample.RESIZES`): ``"centre"``, centre-aligned
+    nearest neighbour; ``"opencv"``, OpenCV's ``INTER_NEAREST`` (the first source pixel of each
+    block: the depth ``(scale - 1) / 2`` source pixels below and right of the area-resized
+    photo at an integer factor; how the bundled depth weights trained: 7-Scenes' 640x480
+    frames at 160x120 1.5 px off, the synthetic world's 320x240 captures 0.5 px, its 160x120
+    ones not resized).
 
     >>> img = np.zeros((8, 8, 3), np.uint8)
     >>> dep = np.repeat(np.array([1, 1, 1, 0, 0, 2, 2, 2], np.float32)[None], 8, axis=0)
@@ -137,7 +132,7 @@ class _DepthBase(Dataset):
     for that focal length, ``Z * focal_norm / (fx / W)`` (a photo taken with a longer lens
     shows the scene as a shorter one would from nearer), so that a network need not guess
     the camera's focal length from the photo; the predictor scales back with each photo's own.
-    ``depth_resize``: one of :data:`DEPTH_RESIZES`.
+    ``depth_resize``: see :func:`resize_pair`.
     """
 
     def __init__(
@@ -225,7 +220,7 @@ class CaptureDepthDataset(_DepthBase):
             written); :meth:`refresh` picks up what appeared since.
         focal_norm: express depth for this focal length over image width (see
             :class:`_DepthBase`); None: as stored.
-        depth_resize: ``"centre"`` or ``"opencv"`` (:data:`DEPTH_RESIZES`).
+        depth_resize: ``"centre"`` or ``"opencv"``, see :func:`resize_pair`.
 
     Raises:
         FileNotFoundError: when no capture with depth is found.
