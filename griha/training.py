@@ -59,8 +59,11 @@ def best_checkpoint(callbacks: Iterable[Any]) -> str:
                  and c.best_model_path), "")  # fmt: skip
 
 
-def load_net_weights(net: Any, path: str | Path) -> Any:
+def load_net_weights(net: Any, path: str | Path, adapt: Any = None) -> Any:
     """Load a Lightning checkpoint (``net.*`` keys) or an exported weights file into ``net``.
+
+    ``adapt``: optional ``(state_dict, net) -> state_dict`` applied before loading (e.g.
+    :func:`griha.models.nets.layoutnet.pad_input_channels`).
 
     Returns the loaded file's contents (a checkpoint's ``epoch``, ``global_step``, ...).
     """
@@ -74,6 +77,8 @@ def load_net_weights(net: Any, path: str | Path) -> Any:
     if any(k.startswith("net.") for k in state):
         state = {k[4:]: v for k, v in state.items() if k.startswith("net.")}
     state = {k: v.float() if v.is_floating_point() else v for k, v in state.items()}
+    if adapt is not None:
+        state = adapt(state, net)
     try:
         net.load_state_dict(state)
     except RuntimeError as exc:

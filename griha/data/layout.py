@@ -32,12 +32,18 @@ __all__ = [
     "find_captures",
     "synth_clutter",
     "prepare_input",
+    "depth_channel",
+    "DEPTH_INPUTS",
 ]
 
 #: label-map bit that carries the hidden-boundary columns through the augmentation
 HIDDEN_BIT = 128
 IMAGE_MEAN = np.array([0.485, 0.456, 0.406], np.float32)
 IMAGE_STD = np.array([0.229, 0.224, 0.225], np.float32)
+#: where a depth input channel comes from in training (:class:`LayoutDataset`)
+DEPTH_INPUTS = ("model", "true")
+#: the depth channel's range: natural-log depth about its median, clipped to +- this
+DEPTH_CLIP = 2.0
 
 
 def find_captures(roots: list[str] | str, split: str | None = None) -> list[Path]:
@@ -78,18 +84,45 @@ def synth_clutter(capture_dir: Path | str) -> str:
     return str(clutter)
 
 
+def depth_channel(depth: NDArray[np.floating]) -> NDArray[np.float32]:
+    """The layout network's depth input: log depth about its median, scale-free.
+
+    ``log(Z) - median(log Z)`` over the valid pixels (finite, > 0), clipped to
+    ``+-DEPTH_CLIP``; invalid pixels are 0. A depth map known only up to scale (a monocular
+    network's, whatever focal length it assumed) gives the same channel.
+
+    Args:
+        depth: (H, W) Z depth, metres (any unit: only ratios count).
+
+    Returns:
+        (H, W) float32.
+    """
+    d = np.asarray(depth, dtype=np.float32)
+    valid = np.isfinite(d) & (d > 0)
+    out = np.zeros(d.shape, np.float32)
+    if valid.any():
+        logd = np.log(d[valid])
+        out[valid] = np.clip(logd - np.median(logd), -DEPTH_CLIP, DEPTH_CLIP)
+    return out
+
+
 def prepare_input(
-    image: NDArray[np.uint8], size: tuple[int, int], lines: bool
+    image: NDArray[np.uint8],
+    size: tuple[int, int],
+    lines: bool,
+    depth: NDArray[np.floating] | None = None,
 ) -> NDArray[np.float32]:
-    """Network input of an RGB photo: resized, normalised, optionally with line maps.
+    """Network input of an RGB photo: resized, normalised, optionally with line maps and depth.
 
     Args:
         image: (H, W, 3) uint8 RGB, any size.
         size: (H, W) of the network input.
         lines: append the 3 Manhattan line-segment maps.
+        depth: (H', W') Z depth of the photo (any size; metres, only ratios count), appended
+            last as :func:`depth_channel` at the input size; None: no depth channel.
 
     Returns:
-        (3 or 6, h, w) float32.
+        (3, 4, 6 or 7, h, w) float32: RGB, line maps, depth.
     """
     import cv2
 
@@ -101,6 +134,13 @@ def prepare_input(
         from griha.models.layout_lines import manhattan_line_maps
 
         x = np.concatenate([x, manhattan_line_maps(img)], 0)
+    if depth is not None:
+        d = np.asarray(depth, dtype=np.float32)
+        if d.ndim != 2:
+            raise ValueError(f"depth: expected an (H, W) map, got shape {d.shape}")
+        if d.shape != tuple(size):
+            d = resize_map(d, tuple(size), "centre")  # no blend across depth edges
+        x = np.concatenate([x, depth_channel(d)[None]], 0)
     return np.ascontiguousarray(x, dtype=np.float32)
 
 
@@ -150,14 +190,27 @@ class Augment:
     label_resize: str = "centre"
 
     def __call__(
-        self, image: NDArray[np.uint8], labels: NDArray[np.uint8], rng: np.random.Generator
-    ) -> tuple[NDArray[np.uint8], NDArray[np.uint8]]:
-        """Augment (H, W, 3) RGB and (H, W) labels of the same size with ``rng``."""
+        self,
+        image: NDArray[np.uint8],
+        labels: NDArray[np.uint8],
+        rng: np.random.Generator,
+        depth: NDArray[np.float32] | None = None,
+    ) -> tuple[NDArray, ...]:
+        """Augment (H, W, 3) RGB and (H, W) labels of the same size with ``rng``.
+
+        ``depth``, an (H, W) float map of the same size, takes the geometric changes (flip,
+        crop, rotation; nearest sampling, no blend across depth edges) and is returned third;
+        it draws nothing from ``rng``, so the photo's augmentation is the same with or
+        without it.
+        """
         import cv2
 
         h, w = labels.shape
+        if depth is not None and depth.shape != (h, w):
+            raise ValueError(f"depth: shape {depth.shape} differs from the labels' {(h, w)}")
         if rng.random() < self.flip:
             image, labels = image[:, ::-1], labels[:, ::-1]
+            depth = None if depth is None else depth[:, ::-1]
         if self.crop > 0 and rng.random() < self.crop:
             if rng.random() < 0.5:
                 cw, ch = max(2, int(round(w * rng.uniform(*self.crop_width)))), h
@@ -167,6 +220,8 @@ class Augment:
             image = cv2.resize(np.ascontiguousarray(image[v0:v0 + ch, u0:u0 + cw]), (w, h),
                                interpolation=cv2.INTER_LINEAR)
             labels = resize_map(labels[v0:v0 + ch, u0:u0 + cw], (h, w), self.label_resize)
+            if depth is not None:
+                depth = resize_map(depth[v0:v0 + ch, u0:u0 + cw], (h, w), "centre")
         if self.rotate_deg > 0:
             angle = rng.uniform(-self.rotate_deg, self.rotate_deg)
             t = np.deg2rad(abs(angle))
@@ -176,6 +231,9 @@ class Augment:
                                    flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_REFLECT)
             labels = cv2.warpAffine(np.ascontiguousarray(labels), M, (w, h),
                                     flags=cv2.INTER_NEAREST, borderMode=cv2.BORDER_REPLICATE)
+            if depth is not None:
+                depth = cv2.warpAffine(np.ascontiguousarray(depth, dtype=np.float32), M, (w, h),
+                                       flags=cv2.INTER_NEAREST, borderMode=cv2.BORDER_REFLECT)
         if self.gamma > 1:
             g = np.exp(rng.uniform(-np.log(self.gamma), np.log(self.gamma)))
             lut = np.round(255.0 * (np.arange(256) / 255.0) ** g).astype(np.uint8)
@@ -200,7 +258,10 @@ class Augment:
                                    [cv2.IMWRITE_JPEG_QUALITY, quality])
             if ok:
                 image = cv2.imdecode(buf, cv2.IMREAD_COLOR)[..., ::-1]
-        return np.ascontiguousarray(image), np.ascontiguousarray(labels)
+        if depth is None:
+            return np.ascontiguousarray(image), np.ascontiguousarray(labels)
+        return (np.ascontiguousarray(image), np.ascontiguousarray(labels),
+                np.ascontiguousarray(depth, dtype=np.float32))
 
 
 class LayoutDataset(Dataset):
@@ -233,6 +294,12 @@ class LayoutDataset(Dataset):
             their captures already had the input's size (160x120): only the crops of
             :class:`Augment` (from stage 6, 30 % of the photos) were resized, stretched
             back 0.3-0.45 input pixels low or right.
+        depth_input: add a depth channel (:func:`depth_channel`) to the input: ``"model"``,
+            the depth network's prediction for each photo (what the predictor feeds it at
+            run time), ``"true"``, the frame's depth file; None: none. Depths are computed
+            once per frame (a capture's photos in one batch) and kept in memory (float16).
+        depth_weights: the depth network's weights for ``"model"`` (None: the bundled
+            ``data/weights/depth.pt``).
     """
 
     def __init__(
@@ -249,10 +316,19 @@ class LayoutDataset(Dataset):
         seed: int = 0,
         hidden_weight: float = 0.0,
         label_resize: str = "centre",
+        depth_input: str | None = None,
+        depth_weights: str | None = None,
     ) -> None:
         from griha.io import read_capture
 
         check_resize(label_resize, "label_resize")
+        if depth_input is not None and depth_input not in DEPTH_INPUTS:
+            raise ValueError(f"data.depth_input: expected one of {DEPTH_INPUTS} or null, "
+                             f"got {depth_input!r}")
+        self.depth_input = depth_input
+        self.depth_weights = depth_weights
+        self._depths: dict[int, NDArray[np.float16]] = {}
+        self._depth_predictor = None
         self.items = []
         for cap_dir in captures:
             cap = read_capture(cap_dir, check_files=False)
@@ -303,6 +379,34 @@ class LayoutDataset(Dataset):
             self.cache[index] = (image, labels)
         return image, labels
 
+    def _depth(self, index: int) -> NDArray[np.float32]:
+        """(H, W) depth of item ``index`` at the input size, metres (``depth_input``)."""
+        if index not in self._depths:
+            cap, frame = self.items[index]
+            if self.depth_input == "true":
+                if frame.depth is None:
+                    raise ValueError(
+                        f"{cap.root / 'capture.json'}: frame {frame.id!r} has no depth file "
+                        "(data.depth_input=true needs depth maps: make_layout_data.py --depth)")
+                self._depths[index] = resize_map(cap.load_depth(frame), self.input_size,
+                                                 "centre").astype(np.float16)  # fmt: skip
+            else:
+                self._predict_depths(cap)
+        return self._depths[index].astype(np.float32)
+
+    def _predict_depths(self, cap) -> None:
+        """The depth network's depths of every item of capture ``cap``, in one batch."""
+        from griha.models.depth_infer import DepthPredictor
+
+        if self._depth_predictor is None:
+            self._depth_predictor = DepthPredictor.from_weights(self.depth_weights)
+        todo = [i for i, (c, _) in enumerate(self.items) if c is cap and i not in self._depths]
+        frames = [self.items[i][1] for i in todo]
+        preds = self._depth_predictor.predict([cap.load_image(f) for f in frames])
+        for i, d in zip(todo, preds, strict=True):
+            self._depths[i] = resize_map(np.asarray(d, np.float32), self.input_size,
+                                         "centre").astype(np.float16)  # fmt: skip
+
     def _hidden_columns(self, cap, frame, labels: NDArray[np.uint8]) -> NDArray[np.bool_] | None:
         """(W,) columns with hidden wall-floor boundary at the photo's size, or None."""
         from griha.data.layout_targets import hidden_floor_columns
@@ -326,15 +430,17 @@ class LayoutDataset(Dataset):
 
     def __getitem__(self, index: int) -> dict[str, torch.Tensor]:
         image, labels = self._load(index)
+        depth = self._depth(index) if self.depth_input is not None else None
         if self.augment is not None:
             # torch's generator differs per epoch and per worker, and seed_everything seeds it.
             draw = int(torch.randint(0, 2**31 - 1, ()).item())
             rng = np.random.default_rng([self.seed, index, draw])
-            image, labels = self.augment(image, labels, rng)
+            image, labels, *rest = self.augment(image, labels, rng, depth)
+            depth = rest[0] if rest else None
         hidden = labels >= HIDDEN_BIT
         labels = labels & (HIDDEN_BIT - 1)
         t = layout_targets(labels, self.boundary_sigma, self.corner_sigma, self.min_area)
-        x = prepare_input(image, self.input_size, self.lines)
+        x = prepare_input(image, self.input_size, self.lines, depth)
         weight = np.ones_like(t.boundaries)
         weight[1][hidden] += self.hidden_weight  # channel 1: wall-floor
         return {
@@ -366,6 +472,8 @@ class LayoutDataModule(L.LightningDataModule):
         seed: augmentation seed.
         hidden_weight: see :class:`LayoutDataset` (0: off).
         label_resize: see :class:`LayoutDataset` (also the augmentation's crops).
+        depth_input: see :class:`LayoutDataset` (None: RGB only).
+        depth_weights: see :class:`LayoutDataset`.
         train_clutter: clutter levels of the synthetic world (``none``, ``light``,
             ``heavy``) whose training captures are kept, read from each capture's
             ``synth.json`` (``options.clutter``); None: every capture. Val and test keep all.
@@ -390,6 +498,8 @@ class LayoutDataModule(L.LightningDataModule):
         hidden_weight: float = 0.0,
         label_resize: str = "centre",
         train_clutter: list[str] | None = None,
+        depth_input: str | None = None,
+        depth_weights: str | None = None,
     ) -> None:
         super().__init__()
         self.roots = list(roots)
@@ -397,7 +507,8 @@ class LayoutDataModule(L.LightningDataModule):
         self.splits = tuple(splits)
         self.kw = dict(input_size=tuple(input_size), lines=lines, boundary_sigma=boundary_sigma,
                        corner_sigma=corner_sigma, cache=cache, seed=seed,
-                       hidden_weight=hidden_weight, label_resize=label_resize)  # fmt: skip
+                       hidden_weight=hidden_weight, label_resize=label_resize,
+                       depth_input=depth_input, depth_weights=depth_weights)  # fmt: skip
         self.augment = (Augment(**{"label_resize": label_resize, **augment})
                         if augment is not None else None)
         self.batch_size = batch_size

@@ -67,6 +67,10 @@ class LayoutPredictor:
         map_offset: the network's maps' pixels by which its lines lie below (and, without
             ``flip_tta``, to the right of) the photo's content; the label maps are drawn with
             the lines moved back by it (:meth:`FittedLayout.label_map`).
+        depth_input: the network's last input channel is depth
+            (:func:`griha.data.layout.depth_channel`): :meth:`predict_full` takes each photo's
+            depth map, or runs the depth network on the photos where none is given.
+        depth_weights: that depth network's weights (None: the bundled ``depth.pt``).
     """
 
     def __init__(
@@ -85,6 +89,8 @@ class LayoutPredictor:
         anchor_radius: float = 12.0,
         anchor_min: float = 0.3,
         map_offset: float = 0.0,
+        depth_input: bool = False,
+        depth_weights: str | Path | None = None,
     ) -> None:
         for name, value in (("type_fit_weight", type_fit_weight), ("floor_anchor", floor_anchor),
                             ("ceiling_anchor", ceiling_anchor),
@@ -108,6 +114,9 @@ class LayoutPredictor:
         self.use_room_type_head = use_room_type_head
         self.batch_size = batch_size
         self.device = torch.device(device)
+        self.depth_input = bool(depth_input)
+        self.depth_weights = depth_weights
+        self._depth_predictor = None
 
     @classmethod
     def from_weights(
@@ -133,14 +142,35 @@ class LayoutPredictor:
         net.load_state_dict({k: v.float() for k, v in blob["state_dict"].items()})
         meta = blob.get("meta", {})
         kwargs.setdefault("use_room_type_head", meta.get("use_room_type_head", True))
+        kwargs.setdefault("depth_input", bool(blob.get("depth_input", False)))
         return cls(net, blob["input_size"], blob["lines"], device=device, **kwargs)
 
+    def _depths(self, images: list[NDArray[np.uint8]],
+                depths: list[NDArray[np.floating]] | None) -> list | None:
+        """Each photo's depth map for a depth-input network (None for an RGB one)."""
+        if not self.depth_input:
+            return None
+        if depths is None:
+            if self._depth_predictor is None:
+                from griha.models.depth_infer import DepthPredictor
+
+                self._depth_predictor = DepthPredictor.from_weights(self.depth_weights,
+                                                                    device=str(self.device))
+            return self._depth_predictor.predict(images)
+        if len(depths) != len(images):
+            raise ValueError(f"depths: expected {len(images)} maps (one per photo), got "
+                             f"{len(depths)}")
+        return list(depths)
+
     @torch.no_grad()
-    def predict_full(self, images: list[NDArray[np.uint8]]) -> list[LayoutPrediction]:
+    def predict_full(self, images: list[NDArray[np.uint8]],
+                     depths: list[NDArray[np.floating]] | None = None) -> list[LayoutPrediction]:
         """Maps, room type, fitted layout and label map of each photo.
 
         Args:
             images: RGB photos, each (H, W, 3) uint8 (sizes may differ).
+            depths: for a ``depth_input`` network, each photo's (H', W') Z depth (any size
+                and scale); None: the depth network's. Ignored by an RGB network.
         """
         from griha.data.layout import prepare_input
 
@@ -149,11 +179,14 @@ class LayoutPredictor:
                     and im.dtype == np.uint8):  # fmt: skip
                 shape = getattr(im, "shape", None)
                 raise ValueError(f"images[{i}]: expected (H, W, 3) uint8 RGB, got {shape}")
+        depths = self._depths(images, depths)
         out: list[LayoutPrediction] = []
         for start in range(0, len(images), self.batch_size):
             chunk = images[start:start + self.batch_size]
-            x = torch.from_numpy(np.stack([prepare_input(im, self.input_size, self.lines)
-                                           for im in chunk])).to(self.device)  # fmt: skip
+            dchunk = [None] * len(chunk) if depths is None else depths[start:start + len(chunk)]
+            x = torch.from_numpy(np.stack([prepare_input(im, self.input_size, self.lines, d)
+                                           for im, d in zip(chunk, dchunk, strict=True)])
+                                 ).to(self.device)  # fmt: skip
             res = self.net(x)
             boundary = torch.sigmoid(res["boundary"].float())
             corner = torch.sigmoid(res["corner"].float())
@@ -184,13 +217,15 @@ class LayoutPredictor:
                                             corner[k], probs[k], fitted))  # fmt: skip
         return out
 
-    def predict(self, images: list[NDArray[np.uint8]]) -> list[NDArray[np.uint8]]:
+    def predict(self, images: list[NDArray[np.uint8]],
+                depths: list[NDArray[np.floating]] | None = None) -> list[NDArray[np.uint8]]:
         """Contract layout label maps (1 floor, 2 ceiling, 3.. walls) at each photo's size.
 
         Args:
             images: RGB photos, each (H, W, 3) uint8.
+            depths: see :meth:`predict_full`.
 
         Returns:
             One (H, W) uint8 label map per photo.
         """
-        return [p.labels for p in self.predict_full(images)]
+        return [p.labels for p in self.predict_full(images, depths)]

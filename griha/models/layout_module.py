@@ -14,6 +14,7 @@ from torch import nn
 from griha.data.layout_targets import layout_corners
 from griha.metrics.layout import boundary_pixel_error, lsun_corner_error, lsun_pixel_error
 from griha.models.layout_post import fit_layout
+from griha.models.nets.layoutnet import pad_input_channels
 from griha.training import load_net_weights
 
 __all__ = ["LayoutModule", "LOG_KEYS", "export_layout_weights", "overlay"]
@@ -55,7 +56,9 @@ class LayoutModule(L.LightningModule):
             boundary maps) in validation and test.
         n_overlays: overlays logged to TensorBoard per validation epoch.
         init_weights: optional Lightning checkpoint or exported weights file
-            (``data/weights/layout.pt``) to start from (continued training, fine-tuning).
+            (``data/weights/layout.pt``) to start from (continued training, fine-tuning);
+            a network with fewer input channels (RGB for a depth-input one) starts the new
+            channels at zero weight (:func:`~griha.models.nets.layoutnet.pad_input_channels`).
         scheduler_interval: ``"epoch"`` (the scheduler steps once per epoch) or ``"step"``
             (once per optimisation step: an annealing within one long epoch).
     """
@@ -84,7 +87,7 @@ class LayoutModule(L.LightningModule):
         self.use_room_type_head = use_room_type_head
         self.n_overlays = n_overlays
         if init_weights:
-            load_net_weights(self.net, init_weights)
+            load_net_weights(self.net, init_weights, adapt=pad_input_channels)
 
     def forward(self, x: torch.Tensor) -> dict[str, torch.Tensor]:
         """Network logits (see :class:`LayoutNet`)."""
@@ -164,7 +167,8 @@ class LayoutModule(L.LightningModule):
 def export_run_weights(net: nn.Module, cfg: Any, path: str | Path, **meta: Any) -> Path:
     """:func:`export_layout_weights` with its settings taken from a ``train_layout`` config.
 
-    ``model.net`` (the constructor arguments), ``data.input_size`` / ``lines``,
+    ``model.net`` (the constructor arguments), ``data.input_size`` / ``lines`` /
+    ``depth_input``,
     ``model.use_room_type_head``, ``task``, ``seed`` and ``data.label_resize`` (how the
     training targets were resized: a config without it predates the choice, ``"opencv"``);
     ``meta`` adds to the metadata.
@@ -174,7 +178,8 @@ def export_run_weights(net: nn.Module, cfg: Any, path: str | Path, **meta: Any) 
     net_cfg = OmegaConf.to_container(cfg.model.net, resolve=True)
     net_cfg.pop("_target_", None)
     return export_layout_weights(
-        net, net_cfg, {"input_size": list(cfg.data.input_size), "lines": bool(cfg.data.lines)},
+        net, net_cfg, {"input_size": list(cfg.data.input_size), "lines": bool(cfg.data.lines),
+                       "depth_input": cfg.data.get("depth_input") is not None},
         path, task=cfg.get("task"), seed=int(cfg.seed),
         use_room_type_head=bool(cfg.model.get("use_room_type_head", True)),
         label_resize=str(cfg.data.get("label_resize", "opencv")), **meta,
@@ -189,7 +194,9 @@ def export_layout_weights(
     Args:
         net: the trained :class:`LayoutNet`.
         net_config: its constructor keyword arguments (without ``_target_``).
-        data_config: ``input_size`` (H, W) and ``lines`` (bool) of training.
+        data_config: ``input_size`` (H, W), ``lines`` (bool) and optionally ``depth_input``
+            (bool: the input's last channel is depth, :func:`griha.data.layout.depth_channel`)
+            of training.
         path: output ``.pt`` file.
         **meta: anything else to keep (commit, metrics).
     """
@@ -198,5 +205,6 @@ def export_layout_weights(
     path.parent.mkdir(parents=True, exist_ok=True)
     torch.save({"format": "griha-layoutnet", "version": 1, "net": dict(net_config),
                 "input_size": list(data_config["input_size"]), "lines": bool(data_config["lines"]),
+                "depth_input": bool(data_config.get("depth_input", False)),
                 "state_dict": state, "meta": meta}, path)  # fmt: skip
     return path

@@ -3,6 +3,7 @@
 import json
 
 import pytest
+import torch
 
 from griha.data.layout import LayoutDataModule, synth_clutter
 from griha.data.layout_box import write_box_capture
@@ -38,3 +39,19 @@ def test_synth_clutter_names_the_file_it_lacks(tmp_path):
     (cap / "synth.json").write_text(json.dumps({"generator": "x"}))
     with pytest.raises(ValueError, match=r"c/synth.json: no options.clutter"):
         synth_clutter(cap)
+
+
+def test_depth_input_adds_the_depth_networks_channel(tmp_path):
+    from griha.data.layout import LayoutDataset, find_captures
+
+    _capture(tmp_path / "offices" / "train" / "f0", None, 0)
+    caps = find_captures([str(tmp_path / "offices")], "train")
+    rgb = LayoutDataset(caps, input_size=(24, 32))[0]
+    rgbd = LayoutDataset(caps, input_size=(24, 32), depth_input="model")[0]
+    assert rgb["image"].shape == (3, 24, 32) and rgbd["image"].shape == (4, 24, 32)
+    assert torch.equal(rgbd["image"][:3], rgb["image"])
+    assert rgbd["image"][3].abs().max() > 0  # the depth network sees the box's geometry
+    with pytest.raises(ValueError, match=r"capture.json: frame '.*' has no depth file"):
+        LayoutDataset(caps, input_size=(24, 32), depth_input="true")[0]
+    with pytest.raises(ValueError, match="data.depth_input"):
+        LayoutDataset(caps, depth_input="lidar")

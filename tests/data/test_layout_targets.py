@@ -315,3 +315,38 @@ def test_dataset_resizes_labels_centre_aligned_or_as_opencv_did(tmp_path):
         np.testing.assert_array_equal(ds._load(0)[1], want)
     with pytest.raises(ValueError, match="label_resize"):
         LayoutDataset([root], input_size=(24, 32), label_resize="linear")
+
+
+def test_depth_channel_is_log_depth_about_its_median():
+    from griha.data.layout import DEPTH_CLIP, depth_channel
+
+    e = np.e
+    d = np.array([[1.0, e, e**2], [0.0, np.nan, e**9]])
+    # valid: 1, e, e^2, e^9 -> logs 0, 1, 2, 9, median 1.5
+    np.testing.assert_allclose(depth_channel(d),
+                               [[-1.5, -0.5, 0.5], [0.0, 0.0, DEPTH_CLIP]], atol=1e-6)
+    np.testing.assert_allclose(depth_channel(3.7 * d), depth_channel(d), atol=1e-5)  # scale-free
+    assert not depth_channel(np.zeros((2, 2))).any()
+
+
+def test_augment_moves_a_depth_map_with_the_photo():
+    from griha.data.layout import Augment, prepare_input
+
+    rng = np.random.default_rng
+    image = rng(0).integers(0, 255, (24, 32, 3), dtype=np.uint8)
+    labels = np.ones((24, 32), np.uint8)
+    depth = np.tile(np.arange(1, 33, dtype=np.float32), (24, 1))  # grows to the right
+    aug = Augment(flip=1.0, rotate_deg=0.0, gamma=1.0, jitter=0.0)
+    img2, _, dep2 = aug(image, labels, rng(5), depth)
+    np.testing.assert_array_equal(img2, image[:, ::-1])
+    np.testing.assert_array_equal(dep2, depth[:, ::-1])
+    # the depth draws nothing: the photo's augmentation is the same without it
+    full = Augment(crop=1.0)
+    a = full(image, labels, rng(7), depth)
+    b = full(image, labels, rng(7))
+    np.testing.assert_array_equal(a[0], b[0])
+    assert a[2].shape == (24, 32) and len(b) == 2
+    x = prepare_input(image, (12, 16), False, depth)
+    assert x.shape == (4, 12, 16)
+    with pytest.raises(ValueError, match="differs from the labels"):
+        aug(image, labels, rng(0), depth[:, :5])

@@ -260,3 +260,35 @@ def test_flip_tta_is_mirror_consistent(tmp_path):
     np.testing.assert_allclose(a.room_type_probs, b.room_type_probs, atol=1e-6)
     p, q = LayoutPredictor.from_weights(path, flip_tta=False).predict_full(pair)
     assert not np.allclose(p.boundary, q.boundary[:, :, ::-1], atol=1e-5)  # not by itself
+
+
+def test_depth_input_network_starts_as_the_rgb_one_and_takes_depth_maps(tmp_path):
+    from griha.models.nets.layoutnet import pad_input_channels
+
+    torch.manual_seed(0)
+    cfg = {"in_channels": 3, "width_mult": 1 / 4, "head_hidden": 8, "norm": "batch"}
+    rgb = LayoutNet(**cfg).eval()
+    rgbd = LayoutNet(**{**cfg, "in_channels": 4}).eval()
+    rgbd.load_state_dict(pad_input_channels(rgb.state_dict(), rgbd))
+    x = torch.rand(2, 4, 32, 48)
+    # zero weights on the new channel: whatever the depth, the RGB network's output
+    np.testing.assert_allclose(rgbd(x)["boundary"].detach(), rgb(x[:, :3])["boundary"].detach(),
+                               atol=1e-6)
+    assert pad_input_channels(rgbd.state_dict(), rgbd) is not None
+    with pytest.raises(ValueError, match="take 4 input channels, the network 3"):
+        pad_input_channels(rgbd.state_dict(), rgb)
+
+    path = export_layout_weights(rgbd, {**cfg, "in_channels": 4},
+                                 {"input_size": [32, 48], "lines": False, "depth_input": True},
+                                 tmp_path / "w.pt")
+    pred = LayoutPredictor.from_weights(path, flip_tta=False)
+    assert pred.depth_input
+    img = np.random.default_rng(0).integers(0, 255, (48, 64, 3), dtype=np.uint8)
+    near, far = np.full((48, 64), 2.0), np.full((24, 32), 6.0)
+    a, b = pred.predict_full([img, img], depths=[near, far])
+    # a constant depth is the same channel at any scale and size: the same maps
+    np.testing.assert_allclose(a.boundary, b.boundary, atol=1e-6)
+    with pytest.raises(ValueError, match="expected 2 maps"):
+        pred.predict_full([img, img], depths=[near])
+    # without depth maps it runs the (bundled) depth network itself
+    assert pred.predict([img])[0].shape == (48, 64)

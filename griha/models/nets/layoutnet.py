@@ -9,7 +9,8 @@
   its level; ends in ``n_corners`` sigmoid heat maps.
 - Room-type head: fully connected layers from the bottleneck over the 11 LSUN room types.
 
-Input: RGB (3 channels), or RGB plus 3 Manhattan line-segment maps (6 channels). Any input
+Input: RGB (3 channels), or RGB plus 3 Manhattan line-segment maps (6 channels), either
+optionally followed by a depth channel (4 or 7, :func:`griha.data.layout.depth_channel`). Any input
 size works (pooling rounds up, upsampling goes to the skip's size); multiples of 128 give
 the paper's exact shapes.
 """
@@ -20,7 +21,7 @@ import torch
 import torch.nn.functional as F  # noqa: N812
 from torch import nn
 
-__all__ = ["LayoutNet", "LayoutOutput"]
+__all__ = ["LayoutNet", "LayoutOutput", "pad_input_channels"]
 
 BASE_WIDTHS = (32, 64, 128, 256, 512, 1024, 2048)
 
@@ -46,7 +47,7 @@ class LayoutNet(nn.Module):
     """Encoder, boundary and corner decoders, room-type head.
 
     Args:
-        in_channels: 3 (RGB) or 6 (RGB + 3 line maps).
+        in_channels: 3 (RGB) or 6 (RGB + 3 line maps), plus 1 with a depth channel.
         width_mult: multiplier of the widths ``32 .. 2048`` (at least 1 channel per layer).
         n_corners: corner heat-map channels.
         n_room_types: room types of the classification head (LSUN: 11).
@@ -145,3 +146,25 @@ class LayoutNet(nn.Module):
             corner=self.corner_out(torch.cat([c, b], 1)),
             room_type=self.room_head(pooled),
         )
+
+
+def pad_input_channels(state: dict[str, torch.Tensor], net: LayoutNet) -> dict[str, torch.Tensor]:
+    """A trained LayoutNet's state for ``net``, which takes more input channels.
+
+    The first convolution's weights on the new (last) input channels start at zero, so
+    ``net`` computes what the trained network did until training moves them (how an RGB
+    network starts a depth-input one). A state that already fits is returned as it is.
+
+    Raises:
+        ValueError: when the state has more input channels than ``net``.
+    """
+    key = "encoder.0.0.weight"
+    w = state.get(key)
+    n_in = net.encoder[0][0].in_channels
+    if w is None or w.shape[1] == n_in:
+        return state
+    if w.shape[1] > n_in:
+        raise ValueError(f"{key}: the weights take {w.shape[1]} input channels, the network "
+                         f"{n_in}")
+    pad = torch.zeros(w.shape[0], n_in - w.shape[1], *w.shape[2:], dtype=w.dtype)
+    return {**state, key: torch.cat([w, pad], 1)}
