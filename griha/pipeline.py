@@ -1044,6 +1044,17 @@ def _checks_depth(method: str, opts: PlanOptions) -> bool:
                      or (opts.ceiling_level and opts.floor == "calibrate")))
 
 
+def _model_depths(frames: list[Frame], images: list[NDArray[np.uint8]],
+                  path: str | Path | None, predictor: Any = None) -> dict[str, NDArray[np.float32]]:
+    """The depth network's metric depth of each frame (its focal length applied), by id."""
+    if not frames:
+        return {}
+    predictor = predictor if predictor is not None else _predictor("depth", path)
+    preds = predictor.predict(images, focal=[f.intrinsics.fx / f.intrinsics.width
+                                             for f in frames])  # fmt: skip
+    return {f.id: np.asarray(p, dtype=np.float32) for f, p in zip(frames, preds, strict=True)}
+
+
 def _predictor(kind: str, path: str | Path | None = None):
     """The network wrapper for ``kind`` (depth, layout, doors), imported lazily.
 
@@ -1167,6 +1178,7 @@ def load_inputs(
             notes.append(f"{', '.join(ids)}: frames name the same image file {name}")
     t0 = time.perf_counter()
     layouts: dict[str, NDArray[np.uint8]] = {}
+    model_depths: dict[str, NDArray[np.float32]] = {}  # the depth network's, by frame id
     if layout == "oracle":
         for f in layout_frames:
             if f.kind == "door" and f.layout is None:
@@ -1180,7 +1192,15 @@ def load_inputs(
         for name, attr in _LAYOUT_POST.items():
             if getattr(opts, name) is not None:
                 setattr(predictor, attr, float(getattr(opts, name)))
-        preds = predictor.predict(image_batch(layout_frames))
+        layout_depths = None
+        if getattr(predictor, "depth_input", False):
+            # a depth-input layout network takes the depth network's maps (what it was
+            # trained on, whatever --depth says); predicted once, reused by the depth stage
+            model_depths = _model_depths(layout_frames, image_batch(layout_frames),
+                                         weights.get("depth"))
+            layout_depths = [model_depths[f.id] for f in layout_frames]
+        preds = (predictor.predict(image_batch(layout_frames)) if layout_depths is None
+                 else predictor.predict(image_batch(layout_frames), layout_depths))
         for f, p in zip(layout_frames, preds, strict=True):
             lab = np.asarray(p, dtype=np.uint8)
             layouts[f.id] = np.zeros_like(lab) if f.id in blank else lab  # blank: all unknown
@@ -1212,10 +1232,10 @@ def load_inputs(
                 notes.append(f"depth checks (ceiling depth check, floor heights from depth) "
                              f"skipped: {exc}")
             if predictor is not None:
-                preds = predictor.predict(image_batch(depth_frames), focal=[
-                    f.intrinsics.fx / f.intrinsics.width for f in depth_frames])
-                depths = {f.id: np.asarray(p, dtype=np.float32)
-                          for f, p in zip(depth_frames, preds, strict=True)}
+                todo = [f for f in depth_frames if f.id not in model_depths]
+                model_depths.update(_model_depths(todo, image_batch(todo), weights.get("depth"),
+                                                  predictor))  # fmt: skip
+                depths = {f.id: model_depths[f.id] for f in depth_frames}
         floor_from_depth = floor_y is None or (method == "floorplane" and opts.floor == "depth")
         if depths and (floor_from_depth or (method == "floorplane" and opts.floor_depth_sigma)):
             depth_heights = _camera_heights(capture, layouts, depths)

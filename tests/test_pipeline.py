@@ -294,6 +294,36 @@ def test_model_inputs_are_batched(square, monkeypatch):
     assert len(result.plan.doors) == 1  # the low-score box is ignored
 
 
+def test_a_depth_input_layout_network_gets_the_depth_networks_maps_once(square, monkeypatch):
+    """A depth-input layout network is fed the depth network's maps; the depth stage reuses
+    them instead of running the depth network a second time."""
+    import griha.pipeline as pipeline
+
+    capture = read_capture(square)
+    calls = []
+
+    class FakeLayout:
+        depth_input = True
+
+        def predict(self, images, depths):
+            calls.append(("layout", len(images), [float(d.mean()) for d in depths]))
+            return [capture.load_layout(f) for f in capture.frames]
+
+    class FakeDepth:
+        def predict(self, images, focal=None):
+            calls.append(("depth", len(images)))
+            return [capture.load_depth(f) for f in capture.frames]
+
+    fakes = {"layout": FakeLayout(), "depth": FakeDepth()}
+    monkeypatch.setattr(pipeline, "_predictor", lambda kind, path=None: fakes[kind])
+    result = make_plan(capture, layout="model", depth="model", doors="none")
+    n = len(capture.frames)
+    assert [c[:2] for c in calls] == [("depth", n), ("layout", n)]
+    assert calls[1][2] == pytest.approx([float(capture.load_depth(f).mean())
+                                         for f in capture.frames])
+    assert result.plan.room("room").area == pytest.approx(12.0, rel=0.01)
+
+
 def test_manhattan_angle_from_straight_edges_on_the_bundled_sample():
     """Edges read as horizontal world lines give the building's axes without any layout."""
     from pathlib import Path
