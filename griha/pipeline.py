@@ -1194,11 +1194,15 @@ def load_inputs(
                 setattr(predictor, attr, float(getattr(opts, name)))
         layout_depths = None
         if getattr(predictor, "depth_input", False):
-            # a depth-input layout network takes the depth network's maps (what it was
-            # trained on, whatever --depth says); predicted once, reused by the depth stage
-            model_depths = _model_depths(layout_frames, image_batch(layout_frames),
-                                         weights.get("depth"))
-            layout_depths = [model_depths[f.id] for f in layout_frames]
+            # a depth-input layout network takes the depth the back end does: the frames'
+            # depth files with --depth oracle (the depth network's where a frame has none),
+            # else the depth network's maps, predicted once and reused by the depth stage
+            own = {f.id: capture.load_depth(f) for f in layout_frames
+                   if depth == "oracle" and f.depth is not None}
+            todo = [f for f in layout_frames if f.id not in own]
+            model_depths = _model_depths(todo, image_batch(todo), weights.get("depth"))
+            layout_depths = [own[f.id] if f.id in own else model_depths[f.id]
+                             for f in layout_frames]
         preds = (predictor.predict(image_batch(layout_frames)) if layout_depths is None
                  else predictor.predict(image_batch(layout_frames), layout_depths))
         for f, p in zip(layout_frames, preds, strict=True):

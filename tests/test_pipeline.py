@@ -295,8 +295,9 @@ def test_model_inputs_are_batched(square, monkeypatch):
 
 
 def test_a_depth_input_layout_network_gets_the_depth_networks_maps_once(square, monkeypatch):
-    """A depth-input layout network is fed the depth network's maps; the depth stage reuses
-    them instead of running the depth network a second time."""
+    """A depth-input layout network is fed the depth network's maps, which the depth stage
+    reuses instead of running the depth network a second time; with --depth oracle, the
+    frames' depth files."""
     import griha.pipeline as pipeline
 
     capture = read_capture(square)
@@ -318,10 +319,13 @@ def test_a_depth_input_layout_network_gets_the_depth_networks_maps_once(square, 
     monkeypatch.setattr(pipeline, "_predictor", lambda kind, path=None: fakes[kind])
     result = make_plan(capture, layout="model", depth="model", doors="none")
     n = len(capture.frames)
+    means = [float(capture.load_depth(f).mean()) for f in capture.frames]
     assert [c[:2] for c in calls] == [("depth", n), ("layout", n)]
-    assert calls[1][2] == pytest.approx([float(capture.load_depth(f).mean())
-                                         for f in capture.frames])
+    assert calls[1][2] == pytest.approx(means)
     assert result.plan.room("room").area == pytest.approx(12.0, rel=0.01)
+    calls.clear()  # with --depth oracle it takes the frames' depth files; no depth network
+    make_plan(capture, layout="model", depth="oracle", doors="none")
+    assert [c[:2] for c in calls] == [("layout", n)] and calls[0][2] == pytest.approx(means)
 
 
 def test_manhattan_angle_from_straight_edges_on_the_bundled_sample():

@@ -23,7 +23,7 @@ train_clutter: null      # synthetic clutter levels kept for training (e.g. [lig
 hidden_weight: 0.0       # > 0: extra loss weight of the wall-floor channel where furniture hides
                          # the boundary (needs depth maps: make_layout_data.py --depth)
 depth_input: null        # a depth channel in the input: model (the depth network's prediction, as
-                         # at run time), true (the frames' depth files); null: RGB only. Set
+                         # at run time), capture (the frames' depth files); null: RGB only. Set
                          # model.net.in_channels to 4 (7 with lines) with it
 depth_weights: null      # the depth network for depth_input=model (null: data/weights/depth.pt)
 augment:

@@ -41,7 +41,7 @@ HIDDEN_BIT = 128
 IMAGE_MEAN = np.array([0.485, 0.456, 0.406], np.float32)
 IMAGE_STD = np.array([0.229, 0.224, 0.225], np.float32)
 #: where a depth input channel comes from in training (:class:`LayoutDataset`)
-DEPTH_INPUTS = ("model", "true")
+DEPTH_INPUTS = ("model", "capture")
 #: the depth channel's range: natural-log depth about its median, clipped to +- this
 DEPTH_CLIP = 2.0
 
@@ -296,7 +296,8 @@ class LayoutDataset(Dataset):
             back 0.3-0.45 input pixels low or right.
         depth_input: add a depth channel (:func:`depth_channel`) to the input: ``"model"``,
             the depth network's prediction for each photo (what the predictor feeds it at
-            run time), ``"true"``, the frame's depth file; None: none. Depths are computed
+            run time), ``"capture"``, the frame's depth file (a depth sensor's; the
+            synthetic world's are exact); None: none. Depths are computed
             once per frame (a capture's photos in one batch) and kept in memory (float16).
         depth_weights: the depth network's weights for ``"model"`` (None: the bundled
             ``data/weights/depth.pt``).
@@ -383,11 +384,11 @@ class LayoutDataset(Dataset):
         """(H, W) depth of item ``index`` at the input size, metres (``depth_input``)."""
         if index not in self._depths:
             cap, frame = self.items[index]
-            if self.depth_input == "true":
+            if self.depth_input == "capture":
                 if frame.depth is None:
                     raise ValueError(
                         f"{cap.root / 'capture.json'}: frame {frame.id!r} has no depth file "
-                        "(data.depth_input=true needs depth maps: make_layout_data.py --depth)")
+                        "(data.depth_input=capture needs depth maps: make_layout_data.py --depth)")
                 self._depths[index] = resize_map(cap.load_depth(frame), self.input_size,
                                                  "centre").astype(np.float16)  # fmt: skip
             else:

@@ -52,6 +52,6 @@ def test_depth_input_adds_the_depth_networks_channel(tmp_path):
     assert torch.equal(rgbd["image"][:3], rgb["image"])
     assert rgbd["image"][3].abs().max() > 0  # the depth network sees the box's geometry
     with pytest.raises(ValueError, match=r"capture.json: frame '.*' has no depth file"):
-        LayoutDataset(caps, input_size=(24, 32), depth_input="true")[0]
+        LayoutDataset(caps, input_size=(24, 32), depth_input="capture")[0]
     with pytest.raises(ValueError, match="data.depth_input"):
         LayoutDataset(caps, depth_input="lidar")
