@@ -53,8 +53,12 @@ def _parse_post(text: str) -> tuple[str, dict[str, float]]:
     return name, out
 
 
-def evaluate(predictor, captures, limit: int | None = None) -> list[dict]:
-    """Per-frame scores of one predictor over capture folders."""
+def evaluate(predictor, captures, limit: int | None = None, depth: str = "model") -> list[dict]:
+    """Per-frame scores of one predictor over capture folders.
+
+    ``depth``: what a depth-input network is fed, ``"model"`` (the depth network's maps) or
+    ``"capture"`` (the frames' depth files; a frame without one is an error naming it).
+    """
     from griha.data.layout_targets import (
         boundary_maps,
         layout_corners,
@@ -78,7 +82,14 @@ def evaluate(predictor, captures, limit: int | None = None) -> list[dict]:
         if not frames:
             continue
         images = [cap.load_image(f) for f in frames]
-        preds = predictor.predict_full(images)
+        depths = None
+        if depth == "capture" and getattr(predictor, "depth_input", False):
+            missing = [f.id for f in frames if f.depth is None]
+            if missing:
+                raise SystemExit(f"{cap.root / 'capture.json'}: frames {missing} have no "
+                                 "depth file (--depth capture)")
+            depths = [cap.load_depth(f) for f in frames]
+        preds = predictor.predict_full(images, depths)
         for frame, pred in zip(frames, preds, strict=True):
             true = cap.load_layout(frame)
             h, w = true.shape
@@ -158,6 +169,9 @@ def main() -> int:
                         help="post-processing variant: LayoutPredictor's type_fit_weight, "
                              "floor_anchor, ceiling_anchor, floor_huber_low, anchor_radius, "
                              "anchor_min (repeat for several; default: the predictor's own)")
+    parser.add_argument("--depth", choices=["model", "capture"], default="model",
+                        help="what a depth-input network is fed: the depth network's maps, "
+                             "or the frames' depth files")
     args = parser.parse_args()
     posts = [_parse_post(text) for text in (args.post or [""])]
 
@@ -180,7 +194,7 @@ def main() -> int:
                       file=sys.stderr)
                 return 2
             t0 = time.time()
-            rows = evaluate(predictor, caps, args.limit)
+            rows = evaluate(predictor, caps, args.limit, args.depth)
             folders.update(str(c) for c in caps)
             for r in rows:
                 r.update(model=name, preset=preset)
