@@ -56,8 +56,10 @@ def _parse_post(text: str) -> tuple[str, dict[str, float]]:
 def evaluate(predictor, captures, limit: int | None = None, depth: str = "model") -> list[dict]:
     """Per-frame scores of one predictor over capture folders.
 
-    ``depth``: what a depth-input network is fed, ``"model"`` (the depth network's maps) or
-    ``"capture"`` (the frames' depth files; a frame without one is an error naming it).
+    ``depth``: what a depth-input network is fed, ``"model"`` (the depth network's maps),
+    ``"capture"`` (the frames' depth files; a frame without one is an error naming it) or
+    ``"flat"`` (a constant map: its depth channel is all zeros, the ablation of what the
+    network takes from depth).
     """
     from griha.data.layout_targets import (
         boundary_maps,
@@ -83,7 +85,9 @@ def evaluate(predictor, captures, limit: int | None = None, depth: str = "model"
             continue
         images = [cap.load_image(f) for f in frames]
         depths = None
-        if depth == "capture" and getattr(predictor, "depth_input", False):
+        if depth == "flat":
+            depths = [np.ones(im.shape[:2], np.float32) for im in images]
+        elif depth == "capture" and getattr(predictor, "depth_input", False):
             missing = [f.id for f in frames if f.depth is None]
             if missing:
                 raise SystemExit(f"{cap.root / 'capture.json'}: frames {missing} have no "
@@ -169,9 +173,10 @@ def main() -> int:
                         help="post-processing variant: LayoutPredictor's type_fit_weight, "
                              "floor_anchor, ceiling_anchor, floor_huber_low, anchor_radius, "
                              "anchor_min (repeat for several; default: the predictor's own)")
-    parser.add_argument("--depth", choices=["model", "capture"], default="model",
+    parser.add_argument("--depth", choices=["model", "capture", "flat"], default="model",
                         help="what a depth-input network is fed: the depth network's maps, "
-                             "or the frames' depth files")
+                             "the frames' depth files, or a constant map (its depth channel "
+                             "all zeros)")
     args = parser.parse_args()
     posts = [_parse_post(text) for text in (args.post or [""])]
 

@@ -51,3 +51,19 @@ def test_layout_bench(tmp_path, tiny_weights, monkeypatch):
     assert code == 0
     rows = list(csv.DictReader(open(out.with_suffix(".csv"))))
     assert [r["batch"] for r in rows] == ["1", "2"] and float(rows[0]["ms_per_image"]) > 0
+
+
+def test_eval_layout_feeds_a_depth_input_network_what_depth_says(tmp_path, monkeypatch):
+    """--depth capture: the frames' depth files (a frame without one is named); --depth flat:
+    a constant map, whose depth channel is all zeros."""
+    torch.manual_seed(0)
+    cfg = {"in_channels": 4, "width_mult": 1 / 32, "head_hidden": 8}
+    weights = export_layout_weights(LayoutNet(**cfg), cfg, {"input_size": [32, 48],
+                                    "lines": False, "depth_input": True}, tmp_path / "rgbd.pt")
+    write_box_capture(tmp_path / "synth" / "offices" / "test" / "f0", n_frames=3, size=(48, 64))
+    argv = ["--weights", f"rgbd={weights}", "--roots", str(tmp_path / "synth"), "--presets",
+            "offices", "--out", str(tmp_path / "res" / "x")]
+    assert _run("layout.py", [*argv, "--depth", "flat"], monkeypatch) == 0
+    assert len(list(csv.DictReader(open(tmp_path / "res" / "x.csv")))) == 3
+    code = _run("layout.py", [*argv, "--depth", "capture"], monkeypatch)
+    assert "f0/capture.json: frames ['f000', 'f001', 'f002'] have no depth file" in code
