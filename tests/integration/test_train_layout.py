@@ -74,6 +74,20 @@ def test_init_weights_must_fit_the_network(tmp_path, synth_root):
         instantiate(cfg.model)
 
 
+def test_rgb_weights_start_a_depth_input_network(tmp_path, synth_root):
+    """init_weights of an RGB network into a 4-channel one: the depth channel starts at 0."""
+    from hydra.utils import instantiate
+
+    cfg = _cfg(tmp_path, synth_root, TINY)
+    rgb = instantiate(cfg.model.net)
+    torch.save({"state_dict": rgb.state_dict()}, tmp_path / "rgb.pt")
+    cfg = _cfg(tmp_path, synth_root, [*TINY, "model.net.in_channels=4",
+                                      f"model.init_weights={tmp_path / 'rgb.pt'}"])
+    w = instantiate(cfg.model).net.encoder[0][0].weight
+    assert w.shape[1] == 4 and not w[:, 3].any()
+    assert torch.equal(w[:, :3], rgb.encoder[0][0].weight)
+
+
 def test_two_step_runs_are_deterministic(tmp_path, synth_root):
     overrides = TINY + ["trainer.max_steps=2", "trainer.max_epochs=1",
                         "trainer.limit_val_batches=0", "test=false", "callbacks=none",
