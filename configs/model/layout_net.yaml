@@ -5,7 +5,8 @@ n_overlays: 4
 init_weights: null        # a checkpoint or exported weights file to start from (continued training)
 net:
   _target_: griha.models.nets.layoutnet.LayoutNet
-  in_channels: 3           # 3: RGB; 6: RGB + Manhattan line maps (set data.lines=true)
+  in_channels: 3           # 3: RGB; 6: RGB + Manhattan line maps (set data.lines=true); +1 with
+                           # a depth channel (data.depth_input)
   width_mult: 1.0          # widths 32 .. 2048 times this
   n_corners: 6             # one channel per keypoint kind (griha.data.layout_targets)
   n_room_types: 11
