@@ -2,6 +2,7 @@
 
 import json
 
+import numpy as np
 import pytest
 import torch
 
@@ -55,3 +56,22 @@ def test_depth_input_adds_the_depth_networks_channel(tmp_path):
         LayoutDataset(caps, input_size=(24, 32), depth_input="capture")[0]
     with pytest.raises(ValueError, match="data.depth_input"):
         LayoutDataset(caps, depth_input="lidar")
+
+
+def test_depth_input_capture_reads_the_frames_depth_files(tmp_path):
+    from PIL import Image
+
+    from griha.data.layout import LayoutDataset, depth_channel, find_captures
+
+    cap = _capture(tmp_path / "offices" / "train" / "f0", None, 0)
+    data = json.loads((cap / "capture.json").read_text())
+    (cap / "depth").mkdir()
+    mm = np.tile(np.linspace(1000, 4000, 32).astype(np.uint16), (24, 1))  # 1 .. 4 m, rightwards
+    for f in data["frames"]:
+        f["depth"] = f"depth/{f['id']}.png"
+        Image.fromarray(mm).save(cap / f["depth"])
+    (cap / "capture.json").write_text(json.dumps(data))
+    item = LayoutDataset(find_captures([str(tmp_path / "offices")], "train"),
+                         input_size=(24, 32), depth_input="capture")[0]
+    np.testing.assert_allclose(item["image"][3].numpy(), depth_channel(mm / 1000.0), atol=1e-3)
+

@@ -50,6 +50,11 @@ def test_fast_dev_run(tmp_path, synth_root, exp):
         # filter itself: tests/data/test_layout_datamodule.py
         overrides = [*overrides, "data.train_clutter=null"]
         cfg = _cfg(tmp_path, synth_root, overrides)
+    if cfg.data.get("depth_input") == "capture":
+        # the box captures have no depth files; the depth network's maps take their place
+        # (reading the files: tests/data/test_layout_datamodule.py)
+        overrides = [*overrides, "data.depth_input=model"]
+        cfg = _cfg(tmp_path, synth_root, overrides)
     if cfg.model.get("init_weights"):
         # continued training: start from the tiny network's own weights (also exercises the
         # loading path)
