@@ -1044,17 +1044,6 @@ def _checks_depth(method: str, opts: PlanOptions) -> bool:
                      or (opts.ceiling_level and opts.floor == "calibrate")))
 
 
-def _model_depths(frames: list[Frame], images: list[NDArray[np.uint8]],
-                  path: str | Path | None, predictor: Any = None) -> dict[str, NDArray[np.float32]]:
-    """The depth network's metric depth of each frame (its focal length applied), by id."""
-    if not frames:
-        return {}
-    predictor = predictor if predictor is not None else _predictor("depth", path)
-    preds = predictor.predict(images, focal=[f.intrinsics.fx / f.intrinsics.width
-                                             for f in frames])  # fmt: skip
-    return {f.id: np.asarray(p, dtype=np.float32) for f, p in zip(frames, preds, strict=True)}
-
-
 def _predictor(kind: str, path: str | Path | None = None):
     """The network wrapper for ``kind`` (depth, layout, doors), imported lazily.
 
@@ -1170,6 +1159,30 @@ def load_inputs(
                 images[f.id] = img if seen is None else seen
         return [images[f.id] for f in fs]
 
+    net_depths: dict[str, NDArray[np.float32]] = {}  # the depth network's, by frame id
+    file_depths: dict[str, NDArray[np.float32]] = {}  # the frames' depth files, by frame id
+    depth_net: list = []  # the depth network, loaded on first use
+
+    def network_depths(fs: list[Frame]) -> dict[str, NDArray[np.float32]]:
+        """The depth network's metric depth of each frame (focal length applied), by id.
+
+        Each frame is predicted once; PipelineError where no depth network is available.
+        """
+        todo = [f for f in fs if f.id not in net_depths]
+        if todo:
+            if not depth_net:
+                depth_net.append(_predictor("depth", weights.get("depth")))
+            preds = depth_net[0].predict(image_batch(todo), focal=[
+                f.intrinsics.fx / f.intrinsics.width for f in todo])
+            net_depths.update({f.id: np.asarray(p, dtype=np.float32)
+                               for f, p in zip(todo, preds, strict=True)})
+        return {f.id: net_depths[f.id] for f in fs}
+
+    def file_depth(f: Frame) -> NDArray[np.float32]:
+        if f.id not in file_depths:
+            file_depths[f.id] = capture.load_depth(f)
+        return file_depths[f.id]
+
     by_file: dict[str, list[str]] = {}
     for f in frames:
         by_file.setdefault(f.image, []).append(f.id)
@@ -1178,7 +1191,6 @@ def load_inputs(
             notes.append(f"{', '.join(ids)}: frames name the same image file {name}")
     t0 = time.perf_counter()
     layouts: dict[str, NDArray[np.uint8]] = {}
-    model_depths: dict[str, NDArray[np.float32]] = {}  # the depth network's, by frame id
     if layout == "oracle":
         for f in layout_frames:
             if f.kind == "door" and f.layout is None:
@@ -1197,12 +1209,10 @@ def load_inputs(
             # a depth-input layout network takes the depth the back end does: the frames'
             # depth files with --depth oracle (the depth network's where a frame has none),
             # else the depth network's maps, predicted once and reused by the depth stage
-            own = {f.id: capture.load_depth(f) for f in layout_frames
+            own = {f.id: file_depth(f) for f in layout_frames
                    if depth == "oracle" and f.depth is not None}
-            todo = [f for f in layout_frames if f.id not in own]
-            model_depths = _model_depths(todo, image_batch(todo), weights.get("depth"))
-            layout_depths = [own[f.id] if f.id in own else model_depths[f.id]
-                             for f in layout_frames]
+            net = network_depths([f for f in layout_frames if f.id not in own])
+            layout_depths = [own[f.id] if f.id in own else net[f.id] for f in layout_frames]
         preds = (predictor.predict(image_batch(layout_frames)) if layout_depths is None
                  else predictor.predict(image_batch(layout_frames), layout_depths))
         for f, p in zip(layout_frames, preds, strict=True):
@@ -1225,21 +1235,15 @@ def load_inputs(
                 # file (optional per frame) are left out; the paper's back-projection needs
                 # every one
                 depth_frames = [f for f in depth_frames if f.depth is not None]
-            depths = {f.id: capture.load_depth(f) for f in depth_frames}
+            depths = {f.id: file_depth(f) for f in depth_frames}
         else:
             try:
-                predictor = _predictor("depth", weights.get("depth"))
+                depths = network_depths(depth_frames)
             except PipelineError as exc:
                 if for_floor:
                     raise
-                predictor = None
                 notes.append(f"depth checks (ceiling depth check, floor heights from depth) "
                              f"skipped: {exc}")
-            if predictor is not None:
-                todo = [f for f in depth_frames if f.id not in model_depths]
-                model_depths.update(_model_depths(todo, image_batch(todo), weights.get("depth"),
-                                                  predictor))  # fmt: skip
-                depths = {f.id: model_depths[f.id] for f in depth_frames}
         floor_from_depth = floor_y is None or (method == "floorplane" and opts.floor == "depth")
         if depths and (floor_from_depth or (method == "floorplane" and opts.floor_depth_sigma)):
             depth_heights = _camera_heights(capture, layouts, depths)
