@@ -3,7 +3,7 @@
     python eval/model_plans.py [--roots data/generated/synth] [--splits test train]
         [--limit 8] [--bench data/generated/bench/320x240]
         [--variant default --variant "no-ceiling-rescue:ceiling_rescue=false"]
-        [--poses capture] [--depth model] [--out results/model_plans]
+        [--poses capture] [--depth model] [--floor-y capture] [--out results/model_plans]
 
 The benchmark's 5 floors per preset are few for comparing back-end choices with a learned
 layout: a single room whose photos see almost no floor moves a preset's mean by several points.
@@ -18,7 +18,9 @@ not move rooms), once per variant. A variant is ``NAME`` or ``NAME:KEY=VALUE,KEY
 capture's rooms, from its ground truth). ``--poses true`` replaces every photo's pose by the
 true pose that the capture's ``synth.json`` records: the error left is what the layout network
 alone costs (with ``floor=capture`` nothing is calibrated), the difference to ``--poses
-capture`` what the pose drift adds after the back end's corrections. Writes ``<out>.csv``
+capture`` what the pose drift adds after the back end's corrections. ``--floor-y unknown``
+plans each capture as if it had no ``floor_y`` (no ARCore floor plane: the floor comes from the
+depth network, ``PlanOptions.estimated_floor``). Writes ``<out>.csv``
 (one row per capture and variant) and ``<out>.md`` (mean, median and 90th percentile per
 preset and variant).
 """
@@ -31,6 +33,7 @@ import csv
 import sys
 import time
 import warnings
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -129,6 +132,9 @@ def main(argv: list[str] | None = None) -> int:
                          "bundled depth network or the capture's depth files")
     ap.add_argument("--poses", choices=["capture", "true"], default="capture",
                     help="the capture's (drifting) poses, or the true ones from synth.json")
+    ap.add_argument("--floor-y", choices=["capture", "unknown"], default="capture",
+                    help="the capture's floor_y, or none (as a capture without an ARCore "
+                         "floor plane: the floor comes from the depth network)")
     ap.add_argument("--out", type=Path, default=Path("results/model_plans"))
     args = ap.parse_args(argv)
     variants = [parse_variant(v) for v in (args.variant or
@@ -152,6 +158,8 @@ def main(argv: list[str] | None = None) -> int:
             if args.poses == "true":
                 capture = truth
                 drift = {room: 0.0 for room in drift}
+            if args.floor_y == "unknown":  # offsets are then from an estimated floor
+                capture, drift = replace(capture, floor_y=None), {}
             done: dict = {}  # stage 1's inputs (the network's layouts) by what it reads
             for name, opts in variants:
                 if opts.get("ceiling_height") == "truth":
@@ -189,6 +197,8 @@ def main(argv: list[str] | None = None) -> int:
         f"'model', depth='{args.depth}', doors='none')` (layout weights "
         f"`{args.layout_weights or 'data/weights/layout.pt'}`), "
         + ("**true poses** (from `synth.json`), " if args.poses == "true" else "")
+        + ("**without `floor_y`** (the floor from the depth network; no floor height "
+           "errors), " if args.floor_y == "unknown" else "")
         + "area and aspect MAPE by the contract's metric (`griha score`). Captures: splits "
         f"{', '.join(args.splits)} (at most {args.limit} each)"
         + (" and the cached benchmark floors" if args.bench else "") + ". "
@@ -211,12 +221,13 @@ def main(argv: list[str] | None = None) -> int:
             a = np.array([r["area_mape"] for r in sel])
             b = np.array([r["aspect_mape"] for r in sel])
             spec = ", ".join(f"{k}={v}" for k, v in opts.items()) or "defaults"
-            he = np.nanmean([r["height_err_cm"] for r in sel])
-            ha = np.nanmean([r["height_abs_cm"] for r in sel])
+            he = [r["height_err_cm"] for r in sel if np.isfinite(r["height_err_cm"])]
+            ha = [r["height_abs_cm"] for r in sel if np.isfinite(r["height_abs_cm"])]
             bias = np.nanmean([r["area_bias"] for r in sel])
+            height = f"{np.mean(he):+.1f} / {np.mean(ha):.1f}" if he else "—"
             lines.append(f"| {preset} | {name} | {spec} | {len(sel)} | {a.mean():.2f} | "
                          f"{np.median(a):.2f} | {np.percentile(a, 90):.2f} | {bias:+.2f} | "
-                         f"{b.mean():.2f} | {he:+.1f} / {ha:.1f} |")
+                         f"{b.mean():.2f} | {height} |")
     sources = sorted({r["source"] for r in rows})
     if len(sources) > 1:  # the same, per source (a split or the benchmark floors)
         lines += ["", "Per source:", "",

@@ -172,6 +172,17 @@ class PlanOptions:
             departure from the trend, and offsets up to twice it allowed): the network's depth
             scale is uncertain by several percent of the camera height. With sensor (oracle)
             depth the estimate is kept as it is.
+        estimated_floor: without ``floor_y`` and with model depth: ``"storey"`` (default)
+            takes one floor for the whole capture, the median over all its photos of camera Y
+            minus the depth network's camera height, and then calibrates it as a capture's
+            ``floor_y`` (drift trend, depth heights) with ``estimated_floor_start`` as the
+            prior standard deviation where the path starts; ``"rooms"``: each room's own
+            floor from its photos' depth, calibrated room by room with
+            ``estimated_floor_std``. A room's own floor from depth is off by 7-11 cm rms
+            (per photo 0.1-0.2 m); pooled over a capture's photos it is the storey's floor
+            to a few centimetres, and the rooms' differences are the poses' drift, which the
+            calibration measures with its trend.
+        estimated_floor_start: metres, see ``estimated_floor``.
         floor_max_std: ``"calibrate"``: metres; a room whose own floor offset has a larger
             standard error is reported (with ``floor_trend`` it follows the other rooms' trend,
             without it keeps the capture's floor).
@@ -666,6 +677,8 @@ class PlanOptions:
     floor: Literal["calibrate", "capture", "depth"] = "calibrate"
     floor_max_std: float = 0.04
     estimated_floor_std: float = 0.3
+    estimated_floor: Literal["storey", "rooms"] = "storey"
+    estimated_floor_start: float = 0.06
     floor_trend: bool = True
     floor_rate_prior: float | None = None
     floor_start_prior: float | None = None
@@ -1892,6 +1905,22 @@ def _blend_depth_heights(
         cals[room] = replace(cal, offset=cal.offset + shift, applied=True, warning=warning)
 
 
+def _storey_floor(capture: Capture, inputs: Inputs, options: PlanOptions) -> Inputs:
+    """``inputs`` with one floor for every room: the storey's, pooled over all photos.
+
+    The floor's world Y is the median over the photos whose depth shows their floor of
+    camera Y minus that height (``inputs.depth_heights``); see
+    ``PlanOptions.estimated_floor``. ``inputs`` itself is not changed (it stays reusable
+    with the per-room floors).
+    """
+    ys = [capture.frame(fid).pose.t[1] - h for fid, h in inputs.depth_heights.items()
+          if h is not None]
+    if not ys:  # _room_floors raised already for a capture without any
+        return inputs
+    y = estimate_floor_y(ys)
+    return replace(inputs, floor_y=y, room_floor_y={room: y for room in inputs.room_floor_y})
+
+
 def _guard_refined_rooms(capture: Capture, before: list[RoomReport], after: list[RoomReport],
                          margin: float) -> list[RoomReport]:
     """``after``, with a room that lost its own cameras taken back from ``before``.
@@ -2235,14 +2264,20 @@ def make_plan(
         if theta0 is None:
             pre_warnings.append(f"only {n_lines} straight edges in the photos: the Manhattan "
                                 "angle comes from the wall-floor boundaries")
-    with threadpool_limits(1):  # threads cost far more than they save on a few hundred points
-        obs = observe_frames(capture, inputs, method, opts, theta=theta0)
     # A floor estimated from the network's depth is as uncertain as its scale: calibrate it
     # with a wide prior; one from sensor depth is kept.
     from_model_depth = inputs.floor_y_source == "estimated" and depth == "model"
     calibrate = opts.floor == "calibrate" and (inputs.floor_y_source == "capture"
                                                or from_model_depth)
     prior = opts.estimated_floor_std if from_model_depth else None
+    stage2_inputs = inputs
+    if from_model_depth and calibrate and method == "floorplane" and (
+            opts.estimated_floor == "storey"):
+        stage2_inputs, opts = _storey_floor(capture, inputs, opts), replace(
+            opts, floor_start_prior=opts.estimated_floor_start)
+        prior = None
+    with threadpool_limits(1):  # threads cost far more than they save on a few hundred points
+        obs = observe_frames(capture, stage2_inputs, method, opts, theta=theta0)
     reports, theta, warnings = solve_rooms(
         capture, obs, method, opts, theta=theta0, calibrate_floor=calibrate, floor_prior=prior)
     if opts.ceiling_refine and opts.ceiling_rescue and calibrate and method == "floorplane":
@@ -2258,7 +2293,7 @@ def make_plan(
                     earlier[r.id] = earlier.get(r.id, 0.0) + r.floor.offset
             offsets = {fid: o.floor_offset for fid, o in obs.items()}
             with threadpool_limits(1):
-                obs = observe_frames(capture, inputs, method, opts, theta=theta0,
+                obs = observe_frames(capture, stage2_inputs, method, opts, theta=theta0,
                                      floor_offsets=offsets, ceiling_walls=True)
             reports, theta, warnings = solve_rooms(
                 capture, obs, method, opts, theta=theta0, calibrate_floor=True,
@@ -2272,7 +2307,7 @@ def make_plan(
             reports = _guard_refined_rooms(capture, first_pass, reports,
                                            opts.ceiling_refine_guard)
     warnings = pre_warnings + warnings
-    door_ests = (place_doors(capture, inputs, reports, method, obs, theta,
+    door_ests = (place_doors(capture, stage2_inputs, reports, method, obs, theta,
                              register=opts.register_doors) if doors != "none" else [])
     geometry = time.perf_counter() - t_geo
     geometry_cpu = time.process_time() - cpu_geo
@@ -2284,8 +2319,10 @@ def make_plan(
     ]
     all_warnings = warnings + [w for r in reports for w in r.warnings]
     if inputs.floor_y_source == "estimated":
-        all_warnings.insert(0, f"floor_y unknown: estimated {inputs.floor_y:.3f} m from depth "
-                               "(per room)")
+        how = ("one for the storey, then calibrated" if stage2_inputs is not inputs
+               else "per room")
+        all_warnings.insert(0, f"floor_y unknown: estimated {stage2_inputs.floor_y:.3f} m "
+                               f"from depth ({how})")
     plan = Plan(rooms=rooms, doors=plan_doors,
                 extra={"method": method, "manhattan_deg": float(np.degrees(theta))})
     seconds = {**{f"inputs_{k}": v for k, v in inputs.seconds.items()}, "geometry": geometry,

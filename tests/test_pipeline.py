@@ -783,3 +783,39 @@ def test_floor_heights_from_depth_correct_a_wrong_floor(tmp_path):
         for bad in (-0.1, float("nan"), "0.4"):
             with pytest.raises(ValueError, match=f"PlanOptions.{name}"):
                 PlanOptions(**{name: bad}).resolved("floorplane", "model")
+
+
+def _room_scaled_depth(monkeypatch, capture, scale: dict[str, float]):
+    """Make the pipeline's depth network the capture's depth files, scaled per room."""
+    import griha.pipeline as pipeline
+
+    class RoomDepth:
+        def predict(self, images, focal=None):
+            assert len(images) == len(capture.frames)
+            return [scale.get(f.room, 1.0) * capture.load_depth(f) for f in capture.frames]
+
+    real = pipeline._predictor
+    monkeypatch.setattr(pipeline, "_predictor",
+                        lambda kind, path=None: RoomDepth() if kind == "depth" else real(kind, path))
+
+
+def test_unknown_floor_is_one_for_the_storey(tmp_path, monkeypatch):
+    """Without floor_y, a depth network 8 % too far in one room of three (its camera seems
+    1.62 m high) moves that room's own floor 12 cm; photographed with the symmetric protocol
+    (each wall seen from one distance) the photos cannot see it. One floor for the storey,
+    the median over all photos, is right: 8 of the 12 photos see their floor at scale."""
+    root = write_fixture_capture(tmp_path / "cap", l_building(), **SMALL, known_floor=False)
+    capture = read_capture(root)
+    _room_scaled_depth(monkeypatch, capture, {"a": 1.08})
+    gt = read_plan(root / "ground_truth.json")
+    rooms = make_plan(capture, depth="model", doors="none",
+                      options=PlanOptions(estimated_floor="rooms"))
+    storey = make_plan(capture, depth="model", doors="none", inputs=rooms.inputs)
+    assert rooms.inputs.room_floor_y["a"] == pytest.approx(-1.5 - 0.12, abs=0.01)
+    assert rooms.inputs.room_floor_y["b"] == pytest.approx(-1.5, abs=0.005)
+    err = {r.id: r.area_error for r in score_plan(rooms.plan, gt).rooms}
+    assert err["a"] > 0.10  # 1.62 / 1.5 squared: 17 % too large
+    assert any("one for the storey" in w for w in storey.warnings)
+    s = score_plan(storey.plan, gt)
+    assert s.area_mape < 1.0, s.rooms
+    assert rooms.inputs.room_floor_y["a"] == pytest.approx(-1.62, abs=0.01)  # not changed

@@ -48,6 +48,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="floorplane: rays meet the capture's floor_y and each room's floor "
                         "height is self-calibrated from its photos (no depth; default), "
                         "floor_y as it is, or a floor re-estimated per room from depth")
+    parser.add_argument("--unknown-floor", choices=["storey", "rooms"], default="storey",
+                        help="a capture without floor_y, with --depth model: one floor for the "
+                        "storey from all photos' depth, then calibrated (default), or each "
+                        "room's own floor from its photos' depth")
     g = parser.add_argument_group("back-end steps (for ablations)")
     g.add_argument("--local", action=argparse.BooleanOptionalAction, default=True,
                    help="per-photo regularisation")
@@ -326,6 +330,7 @@ def _options(args: argparse.Namespace):
                        notches=args.notches, notch_corners=args.corner_notches,
                        floor_depth_sigma=args.floor_depth_sigma,
                        camera_margin=args.camera_margin,
+                       estimated_floor=args.unknown_floor,
                        **({} if args.layout_post else {"layout_type_fit": 0.0,
                                                        "layout_floor_anchor": 0.0,
                                                        "layout_ceiling_anchor": 0.0}))

@@ -71,3 +71,21 @@ def test_true_ceiling_is_the_mean_of_the_ground_truth_rooms_heights(tmp_path):
     for bad in (capture(2.8, None), SimpleNamespace(ground_truth=None), capture()):
         with pytest.raises(SystemExit, match="ground_truth.json: ceiling_height=truth"):
             mp._true_ceiling(bad, tmp_path)
+
+
+def test_unknown_floor_run_plans_without_floor_y(tmp_path):
+    """``--floor-y unknown``: the floor comes from the depth network (the plan's warning says
+    so), the variants of ``estimated_floor`` differ, and the table says how it was run."""
+    mp = _module()
+    cap = tmp_path / "roots" / "offices" / "test" / "offices-test-0000"
+    shutil.copytree(REPO_ROOT / "data" / "samples" / "offices", cap)
+    out = tmp_path / "out" / "plans"
+    assert mp.main(["--roots", str(tmp_path / "roots"), "--splits", "test", "--presets",
+                    "offices", "--variant", "default", "--variant",
+                    "rooms:estimated_floor=rooms", "--floor-y", "unknown",
+                    "--out", str(out)]) == 0
+    rows = list(csv.DictReader(open(out.with_suffix(".csv"))))
+    assert [r["variant"] for r in rows] == ["default", "rooms"]
+    assert all(r["height_err_cm"] == "nan" for r in rows)
+    assert rows[0]["area_mape"] != rows[1]["area_mape"]
+    assert "**without `floor_y`**" in out.with_suffix(".md").read_text()

@@ -59,8 +59,9 @@ def test_back_end_switches_reach_the_pipeline(synth_capture, tmp_path):
                  "--wall-support", "consensus", "--ceiling-rescue", "--ceiling-refine",
                  "--no-layout-post", "--ceiling-depth-check", "--no-notches",
                  "--no-corner-notches", "--floor-depth-sigma", "0.1",
-                 "--camera-margin", "0.5"]) == 0
+                 "--camera-margin", "0.5", "--unknown-floor", "rooms"]) == 0
     report = json.loads((out / "report.json").read_text())
+    assert report["options"]["estimated_floor"] == "rooms"
     assert report["options"]["ceiling_depth_check"] is True
     assert report["options"]["floor_depth_sigma"] == 0.1
     assert report["options"]["camera_margin"] == 0.5
