@@ -91,7 +91,6 @@ class LayoutPredictor:
         map_offset: float = 0.0,
         depth_input: bool = False,
         depth_weights: str | Path | None = None,
-        aspect: str = "stretch",
     ) -> None:
         for name, value in (("type_fit_weight", type_fit_weight), ("floor_anchor", floor_anchor),
                             ("ceiling_anchor", ceiling_anchor),
@@ -118,25 +117,6 @@ class LayoutPredictor:
         self.depth_input = bool(depth_input)
         self.depth_weights = depth_weights
         self._depth_predictor = None
-        if aspect not in ("stretch", "keep"):
-            raise ValueError(f"aspect must be 'stretch' or 'keep', got {aspect!r}")
-        self.aspect = aspect
-
-    def input_size_for(self, shape: tuple[int, ...]) -> tuple[int, int]:
-        """(H, W) network input for a photo of ``shape`` (H, W, ...).
-
-        ``aspect="stretch"``: always ``input_size``. ``"keep"``: a photo whose aspect ratio
-        differs from the input's by more than 2 % is fed at its own aspect ratio with about
-        the input's pixel count (a portrait photo at 120 x 160 for a 160 x 120 input), so
-        that its lines keep their slopes; the network is fully convolutional.
-        """
-        H, W = self.input_size
-        h, w = int(shape[0]), int(shape[1])
-        if self.aspect == "stretch" or abs(np.log((w / h) / (W / H))) <= 0.02:
-            return H, W
-        a = w / h
-        hh = max(8, int(round(np.sqrt(H * W / a))))
-        return hh, max(8, int(round(hh * a)))
 
     @classmethod
     def from_weights(
@@ -192,62 +172,49 @@ class LayoutPredictor:
             depths: for a ``depth_input`` network, each photo's (H', W') Z depth (any size
                 and scale); None: the depth network's. Ignored by an RGB network.
         """
+        from griha.data.layout import prepare_input
+
         for i, im in enumerate(images):
             if not (isinstance(im, np.ndarray) and im.ndim == 3 and im.shape[2] == 3
                     and im.dtype == np.uint8):  # fmt: skip
                 shape = getattr(im, "shape", None)
                 raise ValueError(f"images[{i}]: expected (H, W, 3) uint8 RGB, got {shape}")
         depths = self._depths(images, depths)
-        out: list[LayoutPrediction | None] = [None] * len(images)
-        groups: dict[tuple[int, int], list[int]] = {}  # photos batched by input size
-        for i, im in enumerate(images):
-            groups.setdefault(self.input_size_for(im.shape), []).append(i)
-        for size, members in groups.items():
-            for start in range(0, len(members), self.batch_size):
-                idx = members[start:start + self.batch_size]
-                for i, p in zip(idx, self._predict_batch(
-                        [images[i] for i in idx], size,
-                        [None if depths is None else depths[i] for i in idx]), strict=True):
-                    out[i] = p
-        return out  # type: ignore[return-value]
-
-    def _predict_batch(self, chunk: list[NDArray[np.uint8]], size: tuple[int, int],
-                       dchunk: list) -> list[LayoutPrediction]:
-        """:meth:`predict_full` of photos that share the network input ``size``."""
-        from griha.data.layout import prepare_input
-
         out: list[LayoutPrediction] = []
-        x = torch.from_numpy(np.stack([prepare_input(im, size, self.lines, d)
-                                       for im, d in zip(chunk, dchunk, strict=True)])
-                             ).to(self.device)  # fmt: skip
-        res = self.net(x)
-        boundary = torch.sigmoid(res["boundary"].float())
-        corner = torch.sigmoid(res["corner"].float())
-        probs = torch.softmax(res["room_type"].float(), 1)
-        if self.flip_tta:
-            # The line maps of a mirrored photo are the mirrored line maps.
-            res_f = self.net(torch.flip(x, dims=[3]))
-            boundary = 0.5 * (boundary + torch.flip(torch.sigmoid(res_f["boundary"].float()),
+        for start in range(0, len(images), self.batch_size):
+            chunk = images[start:start + self.batch_size]
+            dchunk = [None] * len(chunk) if depths is None else depths[start:start + len(chunk)]
+            x = torch.from_numpy(np.stack([prepare_input(im, self.input_size, self.lines, d)
+                                           for im, d in zip(chunk, dchunk, strict=True)])
+                                 ).to(self.device)  # fmt: skip
+            res = self.net(x)
+            boundary = torch.sigmoid(res["boundary"].float())
+            corner = torch.sigmoid(res["corner"].float())
+            probs = torch.softmax(res["room_type"].float(), 1)
+            if self.flip_tta:
+                # The line maps of a mirrored photo are the mirrored line maps.
+                res_f = self.net(torch.flip(x, dims=[3]))
+                boundary = 0.5 * (boundary + torch.flip(torch.sigmoid(res_f["boundary"].float()),
+                                                        dims=[3]))  # fmt: skip
+                corner = 0.5 * (corner + torch.flip(torch.sigmoid(res_f["corner"].float()),
                                                     dims=[3]))  # fmt: skip
-            corner = 0.5 * (corner + torch.flip(torch.sigmoid(res_f["corner"].float()),
-                                                dims=[3]))  # fmt: skip
-            probs = 0.5 * (probs + torch.softmax(res_f["room_type"].float(), 1))
-        boundary = boundary.cpu().numpy()
-        corner = corner.cpu().numpy()
-        probs = probs.cpu().numpy()
-        # mirrored and averaged maps lie as far left as right of the content
-        offset = (0.0 if self.flip_tta else self.map_offset, self.map_offset)
-        for k, im in enumerate(chunk):
-            anchor = {"corner": corner[k], "floor_anchor": self.floor_anchor,
-                      "ceiling_anchor": self.ceiling_anchor,
-                      "floor_huber_low": self.floor_huber_low or None,
-                      "anchor_radius": self.anchor_radius, "anchor_min": self.anchor_min}
-            if self.use_room_type_head:
-                fitted = select_layout(boundary[k], probs[k], self.type_fit_weight, **anchor)
-            else:
-                fitted = fit_layout(boundary[k], None, **anchor)
-            out.append(LayoutPrediction(fitted.label_map(im.shape[:2], offset), boundary[k],
-                                        corner[k], probs[k], fitted))  # fmt: skip
+                probs = 0.5 * (probs + torch.softmax(res_f["room_type"].float(), 1))
+            boundary = boundary.cpu().numpy()
+            corner = corner.cpu().numpy()
+            probs = probs.cpu().numpy()
+            # mirrored and averaged maps lie as far left as right of the content
+            offset = (0.0 if self.flip_tta else self.map_offset, self.map_offset)
+            for k, im in enumerate(chunk):
+                anchor = {"corner": corner[k], "floor_anchor": self.floor_anchor,
+                          "ceiling_anchor": self.ceiling_anchor,
+                          "floor_huber_low": self.floor_huber_low or None,
+                          "anchor_radius": self.anchor_radius, "anchor_min": self.anchor_min}
+                if self.use_room_type_head:
+                    fitted = select_layout(boundary[k], probs[k], self.type_fit_weight, **anchor)
+                else:
+                    fitted = fit_layout(boundary[k], None, **anchor)
+                out.append(LayoutPrediction(fitted.label_map(im.shape[:2], offset), boundary[k],
+                                            corner[k], probs[k], fitted))  # fmt: skip
         return out
 
     def predict(self, images: list[NDArray[np.uint8]],

@@ -235,27 +235,6 @@ def test_predictor_sizes_batches_and_errors(weights, tmp_path):
         LayoutPredictor.from_weights(tmp_path / "junk.pt")
 
 
-def test_keep_aspect_feeds_portrait_and_wide_photos_unstretched(weights):
-    """``aspect="keep"``: a photo of the input's aspect ratio at the input's size, others at
-    their own with about the input's pixel count (hand-worked for the 32 x 48 input, 1536
-    pixels); photos are batched by input size and come back in order, at their own sizes."""
-    stretch = LayoutPredictor.from_weights(weights)
-    keep = LayoutPredictor.from_weights(weights, aspect="keep")
-    assert stretch.input_size_for((64, 48, 3)) == (32, 48)
-    assert keep.input_size_for((64, 96, 3)) == (32, 48)
-    assert keep.input_size_for((65, 96, 3)) == (32, 48)  # within 2 %
-    assert keep.input_size_for((64, 48, 3)) == (45, 34)  # 3:4: sqrt(1536 / 0.75) = 45.3
-    assert keep.input_size_for((36, 64, 3)) == (29, 52)  # 16:9: sqrt(1536 * 9 / 16) = 29.4
-    images = [np.full((64, 48, 3), 90, np.uint8), np.full((64, 96, 3), 90, np.uint8),
-              np.full((64, 48, 3), 30, np.uint8)]
-    maps = keep.predict_full(images)
-    assert [m.labels.shape for m in maps] == [(64, 48), (64, 96), (64, 48)]
-    assert maps[0].boundary.shape[-2:] == (45, 34) and maps[1].boundary.shape[-2:] == (32, 48)
-    np.testing.assert_array_equal(maps[1].boundary, stretch.predict_full(images[1:2])[0].boundary)
-    with pytest.raises(ValueError, match="aspect"):
-        LayoutPredictor.from_weights(weights, aspect="square")
-
-
 def test_griha_layout_command(weights, tmp_path):
     img = tmp_path / "photo.png"
     Image.fromarray(np.full((48, 64, 3), 120, np.uint8)).save(img)
