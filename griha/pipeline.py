@@ -166,8 +166,9 @@ class PlanOptions:
             :mod:`griha.geometry.floorcal`); ``"capture"`` uses ``floor_y`` as it is;
             ``"depth"`` re-estimates the floor per room from the depth of floor pixels (needs
             depth). Without ``floor_y`` the floor always comes from depth, per room.
-        estimated_floor_std: ``"calibrate"`` without ``floor_y`` and with model depth: the
-            floor estimated from the network's depth (per room) is self-calibrated too, with
+        estimated_floor_std: ``"calibrate"`` without ``floor_y``, with model depth and
+            ``estimated_floor="rooms"``: each room's floor estimated from the network's depth
+            is self-calibrated too, with
             this prior standard deviation of its offset (metres; half of it for a room's
             departure from the trend, and offsets up to twice it allowed): the network's depth
             scale is uncertain by several percent of the camera height. With sensor (oracle)
@@ -744,7 +745,10 @@ class PlanOptions:
             if v is not None and not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
                 raise ValueError(f"PlanOptions.{name}: expected a number >= 0 or None, "
                                  f"got {v!r}")
-        for name in ("notch_min_side", "notch_corner_gap"):
+        if self.estimated_floor not in ("storey", "rooms"):
+            raise ValueError("PlanOptions.estimated_floor: expected 'storey' or 'rooms', got "
+                             f"{self.estimated_floor!r}")
+        for name in ("notch_min_side", "notch_corner_gap", "estimated_floor_start"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
                 raise ValueError(f"PlanOptions.{name}: expected metres > 0, got {v!r}")
@@ -1905,7 +1909,7 @@ def _blend_depth_heights(
         cals[room] = replace(cal, offset=cal.offset + shift, applied=True, warning=warning)
 
 
-def _storey_floor(capture: Capture, inputs: Inputs, options: PlanOptions) -> Inputs:
+def _storey_floor(capture: Capture, inputs: Inputs) -> Inputs:
     """``inputs`` with one floor for every room: the storey's, pooled over all photos.
 
     The floor's world Y is the median over the photos whose depth shows their floor of
@@ -2273,7 +2277,7 @@ def make_plan(
     stage2_inputs = inputs
     if from_model_depth and calibrate and method == "floorplane" and (
             opts.estimated_floor == "storey"):
-        stage2_inputs, opts = _storey_floor(capture, inputs, opts), replace(
+        stage2_inputs, opts = _storey_floor(capture, inputs), replace(
             opts, floor_start_prior=opts.estimated_floor_start)
         prior = None
     with threadpool_limits(1):  # threads cost far more than they save on a few hundred points

@@ -819,3 +819,7 @@ def test_unknown_floor_is_one_for_the_storey(tmp_path, monkeypatch):
     s = score_plan(storey.plan, gt)
     assert s.area_mape < 1.0, s.rooms
     assert rooms.inputs.room_floor_y["a"] == pytest.approx(-1.62, abs=0.01)  # not changed
+    for bad in ({"estimated_floor": "room"}, {"estimated_floor_start": 0.0},
+                {"estimated_floor_start": float("nan")}):
+        with pytest.raises(ValueError, match="PlanOptions.estimated_floor"):
+            PlanOptions(**bad).resolved("floorplane", "model")
