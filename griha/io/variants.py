@@ -20,7 +20,11 @@ costs:
 - ``depth_quarter``: ``floor_y`` unknown and the depth files at a quarter of the photos'
   width and height (the pixel nearest each 4x4 block's centre), as a phone's depth API
   writes them: the floor then comes from that depth;
-- ``frame_intrinsics``: the intrinsics written per frame instead of once.
+- ``frame_intrinsics``: the intrinsics written per frame instead of once;
+- ``depth_noisy``: the depth files as a phone's depth API might measure them (an assumed
+  error model, not a measured one): each frame's depth scaled by ``1 + N(0, 2 %)`` and each
+  pixel by ``1 + N(0, 2 % per metre of its depth)`` (a ranging error that grows with the
+  square of the distance), seeded by the frame's place in the capture; ``floor_y`` kept.
 
 Photos, depth and layout maps are transformed alike (depth and layout by nearest
 neighbour), door boxes are turned, cropped (boxes left with no width dropped) or scaled.
@@ -55,10 +59,11 @@ from griha.io.capture import (
 )
 from griha.io.upright import turn_frame
 
-__all__ = ["VARIANTS", "write_variant"]
+__all__ = ["VARIANTS", "noisy_depth", "write_variant"]
 
 VARIANTS = ("sideways", "portrait", "wide", "double", "phone", "jpeg", "no_floor_y",
-            "depth_quarter", "frame_intrinsics")
+            "depth_quarter", "frame_intrinsics", "depth_noisy")
+NOISE_FRAME, NOISE_PIXEL = 0.02, 0.02  # ``depth_noisy``: per frame; per pixel and metre
 DEPTH_STEP = 4  # ``depth_quarter``: a quarter of the rows and columns (centre-aligned nearest)
 JPEG_QUALITY = 70  # the ``jpeg`` variant's
 
@@ -118,7 +123,7 @@ def write_variant(src: str | Path, dst: str | Path, variant: str) -> Path:
     if cap.ground_truth_path is not None:
         shutil.copy(cap.ground_truth_path, dst / cap.ground_truth_path.name)
     frames, K0 = [], cap.intrinsics
-    for f in cap.frames:
+    for i, f in enumerate(cap.frames):
         K = f.intrinsics
         if variant == "sideways":  # one clockwise turn: three counter-clockwise
             image = _write_rasters(cap, f, dst, lambda a, nearest: turn_raster(a, 3))
@@ -138,7 +143,8 @@ def write_variant(src: str | Path, dst: str | Path, variant: str) -> Path:
             cap, f, dst, raster, jpeg=variant == "jpeg",
             depth_raster=(lambda a: resize_nearest(
                 a, (a.shape[0] // DEPTH_STEP, a.shape[1] // DEPTH_STEP)))
-            if variant == "depth_quarter" else None)
+            if variant == "depth_quarter" else (lambda a, i=i: noisy_depth(a, i))
+            if variant == "depth_noisy" else None)
         doors = None if f.doors is None else tuple(
             b2 for b2 in (box(b) for b in f.doors) if b2 is not None)
         frames.append(replace(f, image=image, intrinsics=K2, doors=doors,
@@ -150,6 +156,20 @@ def write_variant(src: str | Path, dst: str | Path, variant: str) -> Path:
                   device_model=cap.device_model, extra=dict(cap.extra))
     write_capture(new, dst)
     return dst
+
+
+def noisy_depth(depth: NDArray[np.floating], seed: int) -> NDArray[np.float32]:
+    """``depth`` (H, W) metres, 0 unknown, with the ``depth_noisy`` variant's errors.
+
+    One scale for the frame, ``1 + N(0, NOISE_FRAME)``, and per pixel ``1 + N(0,
+    NOISE_PIXEL * Z)`` (``Z`` in metres); unknown pixels stay 0, and no pixel becomes
+    negative (at most a 50 % shortfall).
+    """
+    rng = np.random.default_rng(seed)
+    d = np.asarray(depth, np.float64)
+    scale = 1.0 + NOISE_FRAME * rng.standard_normal()
+    factor = 1.0 + NOISE_PIXEL * d * rng.standard_normal(d.shape)
+    return np.where(d > 0, d * scale * np.maximum(factor, 0.5), 0.0).astype(np.float32)
 
 
 def _write_rasters(cap: Capture, f: Frame, dst: Path, raster: Raster, jpeg: bool = False,

@@ -144,6 +144,13 @@ def test_variants_are_valid_and_see_the_world_where_the_source_does(fixture_capt
         assert read_depth_png(out / var.frames[0].depth).shape == (30, 40)
         assert var.load_depth(var.frames[0]).shape == (120, 160)
     f, g = src.frames[0], var.frames[0]
+    if variant == "depth_noisy":  # every frame's depth off by its own scale and pixel noise
+        ratios = []
+        for a, b in zip(src.frames, var.frames, strict=True):
+            d, d2 = src.load_depth(a), var.load_depth(b)
+            assert ((d > 0) == (d2 > 0)).all()
+            ratios.append(np.median(d2[d > 0] / d[d > 0]))
+        assert 0 < np.std(ratios) < 0.05 and not np.allclose(ratios, 1.0, atol=1e-3)
     lab, lab2 = src.load_layout(f), var.load_layout(g)
     assert lab2.shape == (g.intrinsics.height, g.intrinsics.width)
     # a world point on the line of sight of the source's pixel (40, 70) appears in the
@@ -158,7 +165,7 @@ def test_variants_are_valid_and_see_the_world_where_the_source_does(fixture_capt
         assert lab2[uv[1], uv[0]] == lab[70, 40]
     assert var.frames[0].own_intrinsics == (variant == "frame_intrinsics")
     assert g.image.endswith(".jpg" if variant == "jpeg" else ".png")
-    if variant in ("jpeg", "no_floor_y", "depth_quarter", "frame_intrinsics"):  # near enough
+    if variant in ("jpeg", "no_floor_y", "depth_quarter", "frame_intrinsics", "depth_noisy"):
         diff = np.abs(var.load_image(g).astype(int) - src.load_image(f))
         assert 0 < diff.mean() < 3 if variant == "jpeg" else diff.max() == 0
     with pytest.raises(FileExistsError):
@@ -215,3 +222,19 @@ def test_a_sideways_depth_map_at_a_lower_resolution_is_read_upright_at_the_image
     upright = read_depth_png(src / f0.depth)
     rows, cols = np.nonzero(upright[::2, ::2] > 0)
     assert np.median(np.abs(depth[::2, ::2] - upright[::2, ::2])[rows, cols]) < 0.05
+
+
+def test_noisy_depth_error_model():
+    """``depth_noisy``: one scale per frame and per-pixel noise of 2 % per metre, seeded;
+    unknown pixels stay unknown."""
+    from griha.io.variants import NOISE_PIXEL, noisy_depth
+
+    d = np.full((200, 200), 2.0)
+    d[0, :] = 0.0
+    a, b = noisy_depth(d, 7), noisy_depth(d, 7)
+    np.testing.assert_array_equal(a, b)
+    assert (a[0] == 0).all() and (a[1:] > 0).all()
+    ratio = a[1:] / 2.0
+    scale = np.mean(ratio)
+    assert np.std(ratio / scale) == pytest.approx(NOISE_PIXEL * 2.0, rel=0.05)  # 4 % at 2 m
+    assert not np.isclose(scale, np.mean(noisy_depth(d, 8)[1:] / 2.0), atol=1e-3)
