@@ -430,19 +430,10 @@ class PlanOptions:
             rows from 1.06 / 1.58 / 1.18 to 0.67 / 0.86 / 0.77 % area (5 floors) and from
             1.12 / 1.52 / 1.22 to 0.72 / 0.76 / 0.72 % (15 floors; ``python eval/tables.py
             -m dataset=classrooms,offices,labs method=floorplane inputs=oracle [floors=15]
-            +options.floor_depth_sigma=0.02 results_dir=outputs/fds_oracle``). The error
-            used is at least the typical spread of a room's photos' measurements (1.4826 MAD
-            over the square root of their count, the median over rooms), so depth files
-            noisier than assumed are trusted less. 0: off. None: ``sensor_depth_sigma`` where
-            the back end reads the capture's depth files (``depth="oracle"``), else 0.2 for
-            learned layouts and 0 for true ones (whose calibration is better than the depth
-            network's heights).
-        sensor_depth_sigma: metres, ``floor_depth_sigma``'s default with the capture's depth
-            files (a depth sensor's). With learned layouts and the true depth files, 0.02
-            against 0.2 took the selection set (20 floors per preset) from 6.86 / 4.59 / 8.69
-            to 6.02 / 3.46 / 7.56 % area (classrooms / offices / labs; ``python
-            eval/model_plans.py --splits none --bench data/generated/select20/320x240 --depth
-            oracle --variant default --variant fds02:floor_depth_sigma=0.02``).
+            +options.floor_depth_sigma=0.02 results_dir=outputs/fds_oracle``); not a default,
+            as a phone's depth files may be far from exact. 0: off. None: 0.2 for learned
+            layouts, 0 for true ones (whose calibration is better than the depth network's
+            heights).
         floor_depth_bias: with ``floor_depth_sigma``: metres, the prior standard deviation of
             a bias that all of a capture's depth heights share (a depth network's scale error
             on photos unlike its training set lifts every room's floor alike; see
@@ -695,7 +686,6 @@ class PlanOptions:
     floor_tilt: bool | None = None
     floor_tilt_correct: bool = True
     floor_depth_sigma: float | None = None
-    sensor_depth_sigma: float = 0.02
     floor_depth_bias: float | None = None
     camera_margin: float = 0.3
     yaw_correction: Literal["photo", "room", "none"] = "room"
@@ -741,9 +731,8 @@ class PlanOptions:
     layout_floor_huber_low: float | None = None
     layout_map_offset: float | None = None
 
-    def resolved(self, method: str, layout: str | None = None,
-                 depth: str | None = None) -> PlanOptions:
-        """The options with method (and layout and depth source) defaults filled in."""
+    def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
+        """The options with method (and layout source) defaults filled in."""
         if isinstance(self.ceiling_quantile, str) and self.ceiling_quantile != "mode":
             raise ValueError("PlanOptions.ceiling_quantile: expected a number in (0, 1) or "
                              f"'mode', got {self.ceiling_quantile!r}")
@@ -775,7 +764,6 @@ class PlanOptions:
                                   and np.isfinite(v) and v > 0):
             raise ValueError(f"PlanOptions.ceiling_height: expected metres > 0 or None, got {v!r}")
         for name, none_ok in (("floor_depth_sigma", True), ("floor_depth_bias", True),
-                              ("sensor_depth_sigma", False),
                               ("camera_margin", False), ("wall_outer_gap", True)):
             v = getattr(self, name)
             if (v is not None or not none_ok) and not (
@@ -816,8 +804,7 @@ class PlanOptions:
             notches=(layout != "model") if self.notches is None else self.notches,
             notch_widen=(0 if layout == "model" else 1) if self.notch_widen is None
             else self.notch_widen,
-            floor_depth_sigma=(self.sensor_depth_sigma if depth == "oracle"
-                               else 0.2 if layout == "model" else 0.0)
+            floor_depth_sigma=(0.2 if layout == "model" else 0.0)
             if self.floor_depth_sigma is None else float(self.floor_depth_sigma),
         )
 
@@ -891,7 +878,7 @@ def stage1_key(method: str, depth: str, layout: str, doors: str, opts: PlanOptio
     (``opts`` as given or resolved: they are resolved here, since whether depth is read
     depends on per-layout defaults).
     """
-    opts = opts.resolved(method, layout, depth)
+    opts = opts.resolved(method, layout)
     return (method, depth, layout, doors, opts.upright, opts.use_door_photos,
             opts.floor == "depth", _checks_depth(method, opts), opts.door_score,
             opts.door_photo_score,
@@ -905,7 +892,7 @@ _DEPTH_READ = 7  # the place in stage1_key's tuple of whether stage 1 reads dept
 def _reusable(made: tuple | None, wanted: tuple) -> bool:
     """Whether stage 1's inputs made under key ``made`` serve a plan whose key is ``wanted``:
     the same, or the same but with depth read that the plan does not need (an ablation
-    without the floor calibration of a plan that read the depth files for it)."""
+    without the depth heights of a plan that read depth for them)."""
     if made == wanted:
         return True
     return (made is not None and len(made) == len(wanted) and made[_DEPTH_READ]
@@ -1891,9 +1878,7 @@ def _blend_depth_heights(
     Per room, the depth maps measure its offset as the median over its photos of
     ``heights[fid] - depth_height`` (the floor raised by as much as the camera is lower above
     it than the depth of its floor shows), with error ``options.floor_depth_sigma`` (metres);
-    these measurements (their error at least the rooms' typical spread, the median over
-    rooms of 1.4826 MAD / sqrt(photos)) are smoothed into the capture's drift trend along the
-    path walked
+    these measurements are smoothed into the capture's drift trend along the path walked
     (:func:`~griha.geometry.floorcal.offset_trend`, with the calibration's priors
     ``floor_start_prior`` and ``floor_rate_prior``), which averages over the rooms. The
     calibration's offset is the mean of the room's photos' ``offsets`` (0 where it gave
@@ -1908,20 +1893,16 @@ def _blend_depth_heights(
     fids = {room: [f.id for f in capture.frames_of(room) if f.id in obs and f.id in heights]
             for room in capture.rooms}
     at = {room: float(np.mean([path[fid] for fid in ids])) for room, ids in fids.items() if ids}
-    measured, measured_at, spread = [], [], []
+    measured, measured_at = [], []
     for room, ids in fids.items():
         depth = [heights[fid] - obs[fid].depth_height for fid in ids
                  if obs[fid].depth_height is not None]
         if depth:
             measured.append(float(np.median(depth)))
             measured_at.append(at[room])
-        if len(depth) >= 2:
-            mad = float(np.median(np.abs(np.asarray(depth) - measured[-1])))
-            spread.append(1.4826 * mad / np.sqrt(len(depth)))
     if not measured:
         return
-    sigma = max(options.floor_depth_sigma, float(np.median(spread)) if spread else 0.0)
-    theta, cov = offset_trend(measured, measured_at, sigma,
+    theta, cov = offset_trend(measured, measured_at, options.floor_depth_sigma,
                               prior_offset=options.floor_start_prior or 0.03,
                               prior_rate=options.floor_rate_prior or 0.003,
                               bias_prior=options.floor_depth_bias or None)
@@ -2264,7 +2245,7 @@ def make_plan(
         CaptureError: an oracle file is missing.
     """
     t_start = time.perf_counter()
-    opts = (options or PlanOptions()).resolved(method, layout, depth)
+    opts = (options or PlanOptions()).resolved(method, layout)
     turns: dict[str, int] = {}
     if opts.upright:
         from griha.io.upright import upright_capture
