@@ -430,10 +430,19 @@ class PlanOptions:
             rows from 1.06 / 1.58 / 1.18 to 0.67 / 0.86 / 0.77 % area (5 floors) and from
             1.12 / 1.52 / 1.22 to 0.72 / 0.76 / 0.72 % (15 floors; ``python eval/tables.py
             -m dataset=classrooms,offices,labs method=floorplane inputs=oracle [floors=15]
-            +options.floor_depth_sigma=0.02 results_dir=outputs/fds_oracle``); not a default,
-            as a phone's depth files may be far from exact. 0: off. None: 0.2 for learned
-            layouts, 0 for true ones (whose calibration is better than the depth network's
-            heights).
+            +options.floor_depth_sigma=0.02 results_dir=outputs/fds_oracle``; measured with
+            the 95th-percentile height estimator). 0: off. None: ``sensor_depth_sigma`` where
+            the back end reads the capture's depth files (``depth="oracle"``), else 0.2 for
+            learned layouts and 0 for true ones (whose calibration is better than the depth
+            network's heights).
+        sensor_depth_sigma: metres, ``floor_depth_sigma``'s default with the capture's depth
+            files (a depth sensor's; their heights come from the histogram peak near the top
+            of the floor pixels' heights, which ranging noise does not bias,
+            :func:`_camera_heights`). With learned layouts, 0.02 against 0.2 took the
+            selection set (20 floors per preset) from 6.84 / 4.64 / 8.65 to 6.01 / 3.61 /
+            7.56 % area (classrooms / offices / labs) with depth files of 2 % per-frame and
+            2 %-per-metre per-pixel noise (the ``depth_noisy`` capture variant), where the
+            95th-percentile estimator made rooms 10 % too large (``results/FINDINGS.md``).
         floor_depth_bias: with ``floor_depth_sigma``: metres, the prior standard deviation of
             a bias that all of a capture's depth heights share (a depth network's scale error
             on photos unlike its training set lifts every room's floor alike; see
@@ -686,6 +695,7 @@ class PlanOptions:
     floor_tilt: bool | None = None
     floor_tilt_correct: bool = True
     floor_depth_sigma: float | None = None
+    sensor_depth_sigma: float = 0.02
     floor_depth_bias: float | None = None
     camera_margin: float = 0.3
     yaw_correction: Literal["photo", "room", "none"] = "room"
@@ -731,8 +741,9 @@ class PlanOptions:
     layout_floor_huber_low: float | None = None
     layout_map_offset: float | None = None
 
-    def resolved(self, method: str, layout: str | None = None) -> PlanOptions:
-        """The options with method (and layout source) defaults filled in."""
+    def resolved(self, method: str, layout: str | None = None,
+                 depth: str | None = None) -> PlanOptions:
+        """The options with method (and layout and depth source) defaults filled in."""
         if isinstance(self.ceiling_quantile, str) and self.ceiling_quantile != "mode":
             raise ValueError("PlanOptions.ceiling_quantile: expected a number in (0, 1) or "
                              f"'mode', got {self.ceiling_quantile!r}")
@@ -764,6 +775,7 @@ class PlanOptions:
                                   and np.isfinite(v) and v > 0):
             raise ValueError(f"PlanOptions.ceiling_height: expected metres > 0 or None, got {v!r}")
         for name, none_ok in (("floor_depth_sigma", True), ("floor_depth_bias", True),
+                              ("sensor_depth_sigma", False),
                               ("camera_margin", False), ("wall_outer_gap", True)):
             v = getattr(self, name)
             if (v is not None or not none_ok) and not (
@@ -804,7 +816,8 @@ class PlanOptions:
             notches=(layout != "model") if self.notches is None else self.notches,
             notch_widen=(0 if layout == "model" else 1) if self.notch_widen is None
             else self.notch_widen,
-            floor_depth_sigma=(0.2 if layout == "model" else 0.0)
+            floor_depth_sigma=(self.sensor_depth_sigma if depth == "oracle"
+                               else 0.2 if layout == "model" else 0.0)
             if self.floor_depth_sigma is None else float(self.floor_depth_sigma),
         )
 
@@ -878,7 +891,7 @@ def stage1_key(method: str, depth: str, layout: str, doors: str, opts: PlanOptio
     (``opts`` as given or resolved: they are resolved here, since whether depth is read
     depends on per-layout defaults).
     """
-    opts = opts.resolved(method, layout)
+    opts = opts.resolved(method, layout, depth)
     return (method, depth, layout, doors, opts.upright, opts.use_door_photos,
             opts.floor == "depth", _checks_depth(method, opts), opts.door_score,
             opts.door_photo_score,
@@ -890,9 +903,11 @@ _DEPTH_READ = 7  # the place in stage1_key's tuple of whether stage 1 reads dept
 
 
 def _reusable(made: tuple | None, wanted: tuple) -> bool:
-    """Whether stage 1's inputs made under key ``made`` serve a plan whose key is ``wanted``:
-    the same, or the same but with depth read that the plan does not need (an ablation
-    without the depth heights of a plan that read depth for them)."""
+    """Whether stage 1's inputs made under key ``made`` serve a plan whose key is ``wanted``.
+
+    They do when the keys are the same, or the same but for depth read that the plan does
+    not need (an ablation without the depth heights of a plan that read depth for them).
+    """
     if made == wanted:
         return True
     return (made is not None and len(made) == len(wanted) and made[_DEPTH_READ]
@@ -1278,7 +1293,8 @@ def load_inputs(
                              f"skipped: {exc}")
         floor_from_depth = floor_y is None or (method == "floorplane" and opts.floor == "depth")
         if depths and (floor_from_depth or (method == "floorplane" and opts.floor_depth_sigma)):
-            depth_heights = _camera_heights(capture, layouts, depths)
+            depth_heights = _camera_heights(capture, layouts, depths,
+                                            "mode" if depth == "oracle" else "top")
         if floor_from_depth:
             room_floor = _room_floors(capture, depth_heights)
             if floor_y is None:
@@ -1331,8 +1347,14 @@ def load_inputs(
                   seconds, room_floor, images, warnings=notes, depth_heights=depth_heights)
 
 
-def _camera_heights(capture: Capture, layouts, depths) -> dict[str, float | None]:
-    """Per photo, the camera's height above the floor from depth (None when unknown)."""
+def _camera_heights(capture: Capture, layouts, depths,
+                    estimator: str = "top") -> dict[str, float | None]:
+    """Per photo, the camera's height above the floor from depth (None when unknown).
+
+    ``estimator``: :func:`~griha.geometry.projection.camera_height_from_depth`'s, ``"mode"``
+    for the capture's depth files (a sensor's: unbiased under ranging noise), ``"top"`` for
+    the depth network's maps (its best per-photo estimate, fifth stop's findings).
+    """
     heights: dict[str, float | None] = {}
     for fid, lab in layouts.items():
         if fid not in depths:
@@ -1343,7 +1365,7 @@ def _camera_heights(capture: Capture, layouts, depths) -> dict[str, float | None
             step = len(u) // 4000 + 1
             u, v = u[::step], v[::step]
         heights[fid] = camera_height_from_depth(np.stack([u, v], -1), depths[fid],
-                                                f.intrinsics.K, f.pose.q)
+                                                f.intrinsics.K, f.pose.q, estimator=estimator)
     return heights
 
 
@@ -2245,7 +2267,7 @@ def make_plan(
         CaptureError: an oracle file is missing.
     """
     t_start = time.perf_counter()
-    opts = (options or PlanOptions()).resolved(method, layout)
+    opts = (options or PlanOptions()).resolved(method, layout, depth)
     turns: dict[str, int] = {}
     if opts.upright:
         from griha.io.upright import upright_capture

@@ -142,10 +142,13 @@ def test_per_room_floor_from_depth_removes_a_height_error(tmp_path):
     data["floor_y"] = -1.45  # 5 cm off: the camera seems 1.45 m high instead of 1.5 m
     (root / "capture.json").write_text(json.dumps(data))
     capture = read_capture(root)
-    plain = make_plan(capture).plan.room("room").area
+    plain = make_plan(capture, options=PlanOptions(floor_depth_sigma=0)).plan.room("room").area
     fixed = make_plan(capture, options=PlanOptions(floor="depth")).plan.room("room").area
     assert plain < 11.5  # every photo's boundary shrinks towards its camera by 1.45 / 1.5
     assert fixed == pytest.approx(12.0, rel=0.005)
+    # by default the capture's depth files (a sensor's) measure the floor too
+    sensor = make_plan(capture).plan.room("room").area
+    assert plain < sensor, (plain, sensor)
 
 
 @pytest.mark.parametrize("method", ["floorplane", "paper"])
@@ -212,12 +215,10 @@ def test_ablation_switches_change_the_steps(lshape):
 
 def test_reused_inputs_give_the_same_plan_and_are_checked(lshape, monkeypatch):
     """Ablations of the later stages reuse stage 1 (no file read again); inputs made with
-    options that stage 1 reads differently are refused, except depth read that the later
-    plan does not need."""
+    options that stage 1 reads differently are refused."""
     capture = read_capture(lshape)
     first = make_plan(capture)
-    heights = make_plan(capture, options=PlanOptions(floor_depth_sigma=0.02))
-    assert not first.inputs.depths and heights.inputs.depths
+    no_depth = make_plan(capture, options=PlanOptions(floor_depth_sigma=0))
     import griha.pipeline as pipeline
 
     def no_reading(*args, **kwargs):
@@ -227,13 +228,12 @@ def test_reused_inputs_give_the_same_plan_and_are_checked(lshape, monkeypatch):
     again = make_plan(capture, inputs=first.inputs)
     assert _score(again, lshape).area_mape == _score(first, lshape).area_mape
     other = make_plan(capture, options=PlanOptions(floor="capture"), inputs=first.inputs)
-    assert other.options.floor == "capture"
+    assert other.options.floor == "capture"  # needs no depth, which first read (sensor)
+    assert first.inputs.depths and first.options.floor_depth_sigma == 0.02
+    with pytest.raises(PipelineError, match="not reusable"):  # would need the depth files
+        make_plan(capture, inputs=no_depth.inputs)
     with pytest.raises(PipelineError, match="not reusable"):
         make_plan(capture, options=PlanOptions(use_door_photos=False), inputs=first.inputs)
-    plain = make_plan(capture, inputs=heights.inputs)  # the depth read is not needed
-    assert _score(plain, lshape).area_mape == _score(first, lshape).area_mape
-    with pytest.raises(PipelineError, match="not reusable"):  # would need the depth files
-        make_plan(capture, options=PlanOptions(floor_depth_sigma=0.02), inputs=first.inputs)
 
 
 def test_no_model_available_is_a_clear_error(square, monkeypatch):
@@ -415,7 +415,8 @@ def test_depth_keeps_feet_hidden_by_furniture_out_of_the_ceiling_height(tmp_path
             write_layout_png(root / f.layout, lab)
             write_depth_png(root / f.depth, depth)
     capture = read_capture(root)
-    base = {"resplit_walls": True, "ceiling_rescue": True, "wall_support": "consensus"}
+    base = {"resplit_walls": True, "ceiling_rescue": True, "wall_support": "consensus",
+            "floor_depth_sigma": 0.0}  # the check alone: depth does not measure the floor
     runs = {on: make_plan(capture, options=PlanOptions(**base, ceiling_depth_check=on))
             for on in (False, True)}
     assert runs[False].inputs.sources["depth"] == "unused"
@@ -802,8 +803,8 @@ def _room_scaled_depth(monkeypatch, capture, scale: dict[str, float]):
             return [scale.get(f.room, 1.0) * capture.load_depth(f) for f in capture.frames]
 
     real = pipeline._predictor
-    monkeypatch.setattr(pipeline, "_predictor",
-                        lambda kind, path=None: RoomDepth() if kind == "depth" else real(kind, path))
+    monkeypatch.setattr(pipeline, "_predictor", lambda kind, path=None: (
+        RoomDepth() if kind == "depth" else real(kind, path)))
 
 
 def test_unknown_floor_is_one_for_the_storey(tmp_path, monkeypatch):

@@ -83,7 +83,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
                    help="floorplane with --floor calibrate: each room's floor offset is also "
                         "measured from the depth of its photos' floor pixels (reads --depth), "
                         "trusted to this many metres against the calibration's own error; 0: "
-                        "off (default: 0.2 for model layouts, off for oracle layouts)")
+                        "off (default: 0.02 with --depth oracle, the capture's depth files, "
+                        "else 0.2 for model layouts and off for oracle layouts)")
     g.add_argument("--camera-margin", type=float, default=0.3, metavar="METRES",
                    help="floorplane: a wall with any of its room's own corner-photo cameras "
                         "outside it moves out to this many metres beyond them, with a "

@@ -129,15 +129,23 @@ def backproject_to_plan(
 
 def camera_height_from_depth(
     uv: ArrayLike, depth: NDArray[np.floating], K: ArrayLike, rotation: ArrayLike,
-    *, min_points: int = 50, window: float = 0.02,
+    *, min_points: int = 50, window: float = 0.02, estimator: str = "top",
 ) -> float | None:
     """Height of a camera above the floor from the depth of pixels labelled floor.
 
     Each pixel gives the camera's height above the surface it sees, ``-Z d_y`` (``d`` the
     pixel's world ray scaled to Z depth 1). Layout maps show the empty room, so furniture
     standing on the floor gives heights that are too small, never too large: the floor is the
-    top of the distribution. The estimate is the median of the heights within ``window``
-    metres of their 95th percentile.
+    top of the distribution. ``estimator="top"``: the median of the heights within
+    ``window`` metres of their 95th percentile. ``"mode"``: the peak of their histogram
+    (5 mm bins smoothed over 2 cm) between 0.25 m below the 95th percentile and the 99.5th,
+    then the median within ``window`` of it. The top of the distribution is the floor only
+    for exact depth: ranging noise widens the visible floor's peak, and its 95th percentile
+    lies about 1.6 noise standard deviations above the floor (depth files with 2 % per metre
+    of per-pixel noise: cameras 10.5 cm too high on average over 412 selection-set photos
+    with true layouts, 12.4 cm rms; the mode -1.4 cm, 6.0 cm rms; exact depth -0.4 / 3.9 cm
+    and -0.4 / 4.4 cm). The window keeps furniture tops (0.3 m or more below the floor's
+    height) out of the peak search.
 
     Args:
         uv: (N, 2) integer pixels labelled floor.
@@ -146,10 +154,13 @@ def camera_height_from_depth(
         rotation: (4,) camera-to-world quaternion (gravity-aligned world, Y up).
         min_points: fewer valid pixels give None.
         window: metres.
+        estimator: ``"top"`` (a depth network's maps) or ``"mode"`` (a depth sensor's).
 
     Returns:
         The camera height above the floor in metres, or None without enough floor pixels.
     """
+    if estimator not in ("top", "mode"):
+        raise ValueError(f"estimator: expected 'top' or 'mode', got {estimator!r}")
     uv = np.asarray(uv).reshape(-1, 2)
     d = np.asarray(depth)
     Z = d[uv[:, 1].astype(np.int64), uv[:, 0].astype(np.int64)].astype(np.float64)
@@ -162,6 +173,13 @@ def camera_height_from_depth(
     if len(h) < min_points:
         return None
     top = float(np.percentile(h, 95))
+    if estimator == "mode":
+        from scipy.ndimage import gaussian_filter1d
+
+        hi, step = float(np.percentile(h, 99.5)), 0.005
+        edges = np.arange(top - 0.25, max(hi, top) + 2 * step, step)
+        counts = gaussian_filter1d(np.histogram(h, edges)[0].astype(np.float64), 0.02 / step)
+        top = float(0.5 * (edges[:-1] + edges[1:])[int(np.argmax(counts))])
     near = h[np.abs(h - top) <= window]
     return float(np.median(near)) if len(near) else top
 

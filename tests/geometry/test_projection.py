@@ -70,6 +70,26 @@ def test_camera_height_from_depth_ignores_furniture():
     assert camera_height_from_depth(uv[:10], dep, K, q) is None
 
 
+def test_camera_height_mode_is_unbiased_under_ranging_noise():
+    """With 5 % per-pixel depth noise the 95th-percentile window puts the camera too high
+    (the noise widens the floor's peak, and its top lies above the floor); the histogram
+    peak near the top stays at 1.5 m, with a third of the floor hidden by furniture."""
+    _, t, q, lab, dep = _room_view()
+    v, u = np.nonzero(lab == FLOOR)
+    uv = np.stack([u, v], -1)
+    for estimator in ("top", "mode"):  # exact depth: both exact
+        assert camera_height_from_depth(uv, dep, K, q, estimator=estimator) == pytest.approx(
+            1.5, abs=1e-3)
+    noisy = dep * (1 + 0.05 * np.random.default_rng(0).standard_normal(dep.shape))
+    noisy[v[::3], u[::3]] *= 0.6
+    top = camera_height_from_depth(uv, noisy, K, q)
+    mode = camera_height_from_depth(uv, noisy, K, q, estimator="mode")
+    assert top > 1.55  # measured: 1.60 m
+    assert mode == pytest.approx(1.5, abs=0.02)
+    with pytest.raises(ValueError, match="estimator"):
+        camera_height_from_depth(uv, dep, K, q, estimator="mean")
+
+
 def test_estimate_floor_y():
     assert estimate_floor_y([-1.5, None, -1.4, -1.45]) == pytest.approx(-1.45)
     with pytest.raises(ValueError, match="floor"):

@@ -38,13 +38,14 @@ def test_plan_tiny_synthetic_capture(synth_capture, tmp_path, capsys):
     report = json.loads((out / "report.json").read_text())
     assert report["score"]["area_mape"] < 1.0  # exact poses, oracle inputs, 160x120 photos
     assert report["score"]["aspect_mape"] < 1.0
-    assert report["inputs"]["depth"] == "unused"  # floor_y known: no depth read
+    assert report["inputs"]["depth"] == "oracle"  # the depth files measure the floors too
+    assert report["options"]["floor_depth_sigma"] == 0.02
     frame_ids = [r["frames"] for r in report["rooms"]]
     assert all(len(f) >= 3 for f in frame_ids)
     layout = read_layout_png(out / "dump" / "layout" / "f0000.png")
     assert layout.shape == (120, 160)
     assert (out / "dump" / "boundary" / "f0000.png").is_file()
-    assert not (out / "dump" / "depth").exists()
+    assert (out / "dump" / "depth").is_dir()
     # the capture folder is untouched
     assert sorted(p.name for p in synth_capture.rglob("*")) == before
     import ezdxf
