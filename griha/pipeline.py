@@ -893,7 +893,8 @@ def stage1_key(method: str, depth: str, layout: str, doors: str, opts: PlanOptio
     """
     opts = opts.resolved(method, layout, depth)
     return (method, depth, layout, doors, opts.upright, opts.use_door_photos,
-            opts.floor == "depth", _checks_depth(method, opts), opts.door_score,
+            opts.floor == "depth", _checks_depth(method, opts),  # [_DEPTH_READ]
+            opts.door_score,
             opts.door_photo_score,
             tuple(getattr(opts, name) for name in _LAYOUT_POST),
             tuple(sorted((k, str(v)) for k, v in (weights or {}).items())))
