@@ -20,6 +20,10 @@ from griha.io import read_capture, read_plan
 from griha.metrics.plan import score_plan
 from griha.pipeline import PlanOptions, make_plan
 
+# what the walls alone measure: the capture's depth files (read by default) measure the
+# floors too (PlanOptions.sensor_depth_sigma), which these tests leave out
+WALLS = {"floor_depth_sigma": 0.0}
+
 SMALL = {"width": 160, "height": 120, "focal": 131.25}
 #: standpoints and heights that differ between photos (else the offset is unobservable)
 VARIED = {"stand_jitter": 0.3, "height_jitter": 0.25, "seed": 3}
@@ -80,8 +84,8 @@ def test_calibration_recovers_a_camera_height_error(tmp_path, delta):
     root = write_fixture_capture(tmp_path / "cap", rooms, **SMALL, **VARIED,
                                  height_error={"room": delta})
     capture = read_capture(root)
-    plain = make_plan(capture, options=PlanOptions(floor="capture"))
-    cal = make_plan(capture)
+    plain = make_plan(capture, options=PlanOptions(**WALLS, floor="capture"))
+    cal = make_plan(capture, options=PlanOptions(**WALLS))
     rep = cal.rooms[0]
     assert rep.floor.applied and rep.floor.offset == pytest.approx(delta, abs=0.01)
     assert rep.to_dict()["floor_offset"] == pytest.approx(delta, abs=0.01)
@@ -95,8 +99,8 @@ def test_calibration_fixes_one_drifted_room_among_others(tmp_path):
                                  height_jitter=0.3, seed=1, height_error={"b": 0.1})
     capture = read_capture(root)
     gt = read_plan(root / "ground_truth.json")
-    plain = score_plan(make_plan(capture, options=PlanOptions(floor="capture")).plan, gt)
-    result = make_plan(capture)
+    plain = score_plan(make_plan(capture, options=PlanOptions(**WALLS, floor="capture")).plan, gt)
+    result = make_plan(capture, options=PlanOptions(**WALLS))
     by_id = {r.id: r for r in result.rooms}
     assert by_id["b"].floor.offset == pytest.approx(0.1, abs=0.01)
     assert abs(by_id["a"].floor.offset) < 0.015 and abs(by_id["c"].floor.offset) < 0.015
@@ -107,7 +111,7 @@ def test_clean_capture_is_left_unchanged(tmp_path):
     root = write_fixture_capture(tmp_path / "cap", l_building(), **SMALL, **VARIED)
     capture = read_capture(root)
     gt = read_plan(root / "ground_truth.json")
-    result = make_plan(capture)
+    result = make_plan(capture, options=PlanOptions(**WALLS))
     for r in result.rooms:
         assert abs(r.floor.offset) < 0.01
     assert score_plan(result.plan, gt).area_mape < 0.5
@@ -117,7 +121,7 @@ def test_symmetric_protocol_has_no_evidence_and_keeps_the_floor(tmp_path):
     """Photos that see each wall from the same distance and height cannot tell the offset."""
     root = write_fixture_capture(tmp_path / "cap", square_room(), **SMALL,
                                  height_error={"room": 0.1})
-    result = make_plan(read_capture(root))
+    result = make_plan(read_capture(root), options=PlanOptions(**WALLS))
     rep = result.rooms[0]
     assert not rep.floor.applied and rep.floor.offset == 0.0
     assert any("too little multi-view evidence" in w for w in result.warnings)
@@ -177,9 +181,9 @@ def test_the_ceiling_measures_a_drifted_room(tmp_path, protocol):
                                  height_error={"b": 0.1})
     capture = read_capture(root)
     gt = read_plan(root / "ground_truth.json")
-    walls = make_plan(capture, options=PlanOptions(ceiling_level=False))
+    walls = make_plan(capture, options=PlanOptions(**WALLS, ceiling_level=False))
     # the fixture: no tilt jitter, one exact ceiling height
-    level = make_plan(capture, options=PlanOptions(ceiling_tilt=0.0, ceiling_sigma=0.005))
+    level = make_plan(capture, options=PlanOptions(**WALLS, ceiling_tilt=0.0, ceiling_sigma=0.005))
     seen = {room: [o.ceiling_measured[0] for o in level.observations.values()
                    if o.frame.room == room and o.ceiling_measured is not None] for room in "abc"}
     assert all(len(t) >= 2 for t in seen.values())
@@ -232,8 +236,8 @@ def test_per_photo_tilt_errors_are_taken_out(tmp_path):
                                  height_jitter=0.25, seed=0, tilt_noise_deg=0.3)
     capture = read_capture(root)
     gt = read_plan(root / "ground_truth.json")
-    off = score_plan(make_plan(capture, options=PlanOptions(floor_tilt=False)).plan, gt)
-    result = make_plan(capture)
+    off = score_plan(make_plan(capture, options=PlanOptions(**WALLS, floor_tilt=False)).plan, gt)
+    result = make_plan(capture, options=PlanOptions(**WALLS))
     on = score_plan(result.plan, gt)
     assert all(r.floor.photo_errors for r in result.rooms)
     errs = result.rooms[0].to_dict()["floor_calibration"]["photo_errors"]
