@@ -24,7 +24,7 @@ import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -111,6 +111,7 @@ __all__ = [
     "solve_rooms",
     "place_doors",
     "make_plan",
+    "Stage1Key",
     "stage1_key",
 ]
 
@@ -859,7 +860,7 @@ class Inputs:
     seconds: dict[str, float] = field(default_factory=dict)
     room_floor_y: dict[str, float] = field(default_factory=dict)
     images: dict[str, NDArray[np.uint8]] = field(default_factory=dict)
-    stage1_key: tuple | None = None
+    stage1_key: Stage1Key | None = None
     warnings: list[str] = field(default_factory=list)
     derived: dict[tuple[str, str], tuple[NDArray[np.uint8], Any]] = field(
         default_factory=dict, repr=False)
@@ -883,38 +884,47 @@ def _from_layout(inputs: Inputs, fid: str, what: str, fn: Callable[[NDArray[np.u
     return np.array(value, copy=True)
 
 
+class Stage1Key(NamedTuple):
+    """What stage 1 read (see :func:`stage1_key`); equal keys may share its inputs."""
+
+    method: str
+    depth: str
+    layout: str
+    doors: str
+    upright: bool
+    use_door_photos: bool
+    floor_from_depth: bool
+    reads_depth: bool
+    door_score: float
+    door_photo_score: float
+    layout_post: tuple
+    weights: tuple
+
+
 def stage1_key(method: str, depth: str, layout: str, doors: str, opts: PlanOptions,
-               weights: Mapping[str, str | Path] | None = None) -> tuple:
+               weights: Mapping[str, str | Path] | None = None) -> Stage1Key:
     """What stage 1 (:func:`load_inputs`, the upright turns) reads: sources, weights, options.
 
     Calls of :func:`make_plan` on one capture whose keys agree may share stage 1's ``inputs``
     (``opts`` as given or resolved: they are resolved here, since whether depth is read
-    depends on per-layout defaults).
+    depends on per-layout and per-depth-source defaults).
     """
     opts = opts.resolved(method, layout, depth)
-    return (method, depth, layout, doors, opts.upright, opts.use_door_photos,
-            opts.floor == "depth", _checks_depth(method, opts),  # [_DEPTH_READ]
-            opts.door_score,
-            opts.door_photo_score,
-            tuple(getattr(opts, name) for name in _LAYOUT_POST),
-            tuple(sorted((k, str(v)) for k, v in (weights or {}).items())))
+    return Stage1Key(method, depth, layout, doors, opts.upright, opts.use_door_photos,
+                     opts.floor == "depth", _checks_depth(method, opts), opts.door_score,
+                     opts.door_photo_score,
+                     tuple(getattr(opts, name) for name in _LAYOUT_POST),
+                     tuple(sorted((k, str(v)) for k, v in (weights or {}).items())))
 
 
-_DEPTH_READ = 7  # the place in stage1_key's tuple of whether stage 1 reads depth
-
-
-def _reusable(made: tuple | None, wanted: tuple) -> bool:
+def _reusable(made: Stage1Key | None, wanted: Stage1Key) -> bool:
     """Whether stage 1's inputs made under key ``made`` serve a plan whose key is ``wanted``.
 
     They do when the keys are the same, or the same but for depth read that the plan does
     not need (an ablation without the depth heights of a plan that read depth for them).
     """
-    if made == wanted:
-        return True
-    return (made is not None and len(made) == len(wanted) and made[_DEPTH_READ]
-            and not wanted[_DEPTH_READ]
-            and made[:_DEPTH_READ] + made[_DEPTH_READ + 1:]
-            == wanted[:_DEPTH_READ] + wanted[_DEPTH_READ + 1:])
+    return made is not None and (made == wanted or (
+        made.reads_depth and made._replace(reads_depth=False) == wanted))
 
 
 @dataclass
