@@ -1055,6 +1055,10 @@ class PlanResult:
         turns: frame id -> quarter turns counter-clockwise that made the photo upright
             (``PlanOptions.upright``); ``inputs`` and ``observations`` are of the turned
             photos.
+        floor_y: the floor's world Y the rays met before the floor calibration (metres):
+            the capture's ``floor_y``, or the one estimated from depth (the storey's with
+            ``PlanOptions.estimated_floor="storey"``; ``inputs.floor_y`` is then the median
+            of the rooms' own).
     """
 
     plan: Plan
@@ -1068,6 +1072,7 @@ class PlanResult:
     seconds: dict[str, float]
     doors: list[DoorEstimate] = field(default_factory=list)
     turns: dict[str, int] = field(default_factory=dict)
+    floor_y: float | None = None
 
     @property
     def ms_per_room(self) -> float:
@@ -2383,4 +2388,4 @@ def make_plan(
         all_warnings.append(f"{len(turns)} photo(s) stored sideways or upside down were turned "
                             f"upright by their poses: {', '.join(sorted(turns))}")
     return PlanResult(plan, reports, all_warnings, obs, inputs, theta, method, opts, seconds,
-                      door_ests, turns)
+                      door_ests, turns, stage2_inputs.floor_y)

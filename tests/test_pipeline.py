@@ -824,6 +824,8 @@ def test_unknown_floor_is_one_for_the_storey(tmp_path, monkeypatch):
     err = {r.id: r.area_error for r in score_plan(rooms.plan, gt).rooms}
     assert err["a"] > 0.10  # 1.62 / 1.5 squared: 17 % too large
     assert any("one for the storey" in w for w in storey.warnings)
+    assert storey.floor_y == pytest.approx(-1.5, abs=0.005)  # the storey's, before calibration
+    assert rooms.floor_y == rooms.inputs.floor_y  # the median of the rooms' own
     s = score_plan(storey.plan, gt)
     assert s.area_mape < 1.0, s.rooms
     assert rooms.inputs.room_floor_y["a"] == pytest.approx(-1.62, abs=0.01)  # not changed

@@ -170,7 +170,7 @@ def build_report(result, capture, ground_truth=None) -> dict[str, Any]:
         "capture": str(capture.root),
         "method": result.method,
         "inputs": result.inputs.sources,
-        "floor_y": result.inputs.floor_y,
+        "floor_y": result.floor_y,
         "floor_y_source": result.inputs.floor_y_source,
         "manhattan_deg": float(np.degrees(result.theta)),
         "options": dataclasses.asdict(result.options),  # resolved back-end options
