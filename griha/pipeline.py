@@ -1385,6 +1385,11 @@ def _camera_heights(capture: Capture, layouts, depths,
     return heights
 
 
+def _photo_floors(capture: Capture, heights: dict[str, float | None]) -> dict[str, float]:
+    """Per photo with a height, the floor's world Y it implies: camera Y minus the height."""
+    return {fid: capture.frame(fid).pose.t[1] - h for fid, h in heights.items() if h is not None}
+
+
 def _room_floors(capture: Capture, heights: dict[str, float | None]) -> dict[str, float]:
     """Per room, the floor's world Y: the median over its photos of camera Y minus height.
 
@@ -1394,9 +1399,9 @@ def _room_floors(capture: Capture, heights: dict[str, float | None]) -> dict[str
         PipelineError: when no photo at all has floor pixels with depth.
     """
     per_room: dict[str, float] = {}
+    photo_floor = _photo_floors(capture, heights)
     for room in capture.rooms:
-        vals = [capture.frame(fid).pose.t[1] - h for fid, h in heights.items()
-                if h is not None and capture.frame(fid).room == room]
+        vals = [y for fid, y in photo_floor.items() if capture.frame(fid).room == room]
         if vals:
             per_room[room] = estimate_floor_y(vals)
     if not per_room:
@@ -1966,15 +1971,11 @@ def _storey_floor(capture: Capture, inputs: Inputs) -> Inputs:
     """``inputs`` with one floor for every room: the storey's, pooled over all photos.
 
     The floor's world Y is the median over the photos whose depth shows their floor of
-    camera Y minus that height (``inputs.depth_heights``); see
-    ``PlanOptions.estimated_floor``. ``inputs`` itself is not changed (it stays reusable
-    with the per-room floors).
+    camera Y minus that height (``inputs.depth_heights``; stage 1 raised already where no
+    photo has one); see ``PlanOptions.estimated_floor``. ``inputs`` itself is not changed
+    (it stays reusable with the per-room floors).
     """
-    ys = [capture.frame(fid).pose.t[1] - h for fid, h in inputs.depth_heights.items()
-          if h is not None]
-    if not ys:  # _room_floors raised already for a capture without any
-        return inputs
-    y = estimate_floor_y(ys)
+    y = estimate_floor_y(list(_photo_floors(capture, inputs.depth_heights).values()))
     return replace(inputs, floor_y=y, room_floor_y={room: y for room in inputs.room_floor_y})
 
 

@@ -489,29 +489,28 @@ def test_ceiling_out_of_view_is_a_warning_not_a_correction(square):
     assert res.plan.room("room").area == pytest.approx(12.0, rel=0.005)
 
 
+def _room_scaled_depth(monkeypatch, capture, scale: dict[str, float]):
+    """Make the pipeline's depth network the capture's depth files, scaled per room."""
+    import griha.pipeline as pipeline
+
+    class RoomDepth:
+        def predict(self, images, focal=None):
+            assert len(images) == len(capture.frames)
+            return [scale.get(f.room, 1.0) * capture.load_depth(f) for f in capture.frames]
+
+    real = pipeline._predictor
+    monkeypatch.setattr(pipeline, "_predictor", lambda kind, path=None: (
+        RoomDepth() if kind == "depth" else real(kind, path)))
+
+
 def test_floor_from_mis_scaled_model_depth_is_self_calibrated(tmp_path, monkeypatch):
     """Without floor_y, a depth network 8 % too far puts every camera 8 % too high; the
     photos then disagree about the walls, and the floor calibration (with the wide prior of
     an estimated floor) takes most of it out."""
-    import griha.pipeline as pipeline
-
     root = write_fixture_capture(tmp_path / "cap", square_room(), **SMALL, known_floor=False,
                                  stand_jitter=0.4, seed=3)
     capture = read_capture(root)
-
-    class FarDepth:  # the oracle depth, scaled: a network whose scale is off
-        def predict(self, images, focal=None):
-            assert len(images) == len(capture.frames)  # every photo has an oracle layout
-            return [1.08 * capture.load_depth(f) for f in capture.frames]
-
-    real = pipeline._predictor
-
-    def fake(kind, path=None):
-        if kind == "depth":
-            return FarDepth()
-        return real(kind, path)
-
-    monkeypatch.setattr(pipeline, "_predictor", fake)
+    _room_scaled_depth(monkeypatch, capture, {"room": 1.08})  # a network whose scale is off
     kept = make_plan(capture, depth="model", options=PlanOptions(floor="capture"))
     calibrated = make_plan(capture, depth="model")
     gt = read_plan(root / "ground_truth.json")
@@ -791,20 +790,6 @@ def test_floor_heights_from_depth_correct_a_wrong_floor(tmp_path):
         for bad in (-0.1, float("nan"), "0.4"):
             with pytest.raises(ValueError, match=f"PlanOptions.{name}"):
                 PlanOptions(**{name: bad}).resolved("floorplane", "model")
-
-
-def _room_scaled_depth(monkeypatch, capture, scale: dict[str, float]):
-    """Make the pipeline's depth network the capture's depth files, scaled per room."""
-    import griha.pipeline as pipeline
-
-    class RoomDepth:
-        def predict(self, images, focal=None):
-            assert len(images) == len(capture.frames)
-            return [scale.get(f.room, 1.0) * capture.load_depth(f) for f in capture.frames]
-
-    real = pipeline._predictor
-    monkeypatch.setattr(pipeline, "_predictor", lambda kind, path=None: (
-        RoomDepth() if kind == "depth" else real(kind, path)))
 
 
 def test_unknown_floor_is_one_for_the_storey(tmp_path, monkeypatch):

@@ -141,10 +141,7 @@ def write_variant(src: str | Path, dst: str | Path, variant: str) -> Path:
             K2, raster, box = K, (lambda a, nearest: a), (lambda b: tuple(b))
         image = _write_rasters(
             cap, f, dst, raster, jpeg=variant == "jpeg",
-            depth_raster=(lambda a: resize_nearest(
-                a, (a.shape[0] // DEPTH_STEP, a.shape[1] // DEPTH_STEP)))
-            if variant == "depth_quarter" else (lambda a, i=i: noisy_depth(a, i))
-            if variant == "depth_noisy" else None)
+            depth_raster=_depth_raster(variant, i))
         doors = None if f.doors is None else tuple(
             b2 for b2 in (box(b) for b in f.doors) if b2 is not None)
         frames.append(replace(f, image=image, intrinsics=K2, doors=doors,
@@ -156,6 +153,15 @@ def write_variant(src: str | Path, dst: str | Path, variant: str) -> Path:
                   device_model=cap.device_model, extra=dict(cap.extra))
     write_capture(new, dst)
     return dst
+
+
+def _depth_raster(variant: str, index: int) -> Callable[[NDArray], NDArray] | None:
+    """What ``variant`` does to frame ``index``'s depth file after its raster (None: nothing)."""
+    if variant == "depth_quarter":
+        return lambda a: resize_nearest(a, (a.shape[0] // DEPTH_STEP, a.shape[1] // DEPTH_STEP))
+    if variant == "depth_noisy":
+        return lambda a: noisy_depth(a, index)
+    return None
 
 
 def noisy_depth(depth: NDArray[np.floating], seed: int) -> NDArray[np.float32]:
