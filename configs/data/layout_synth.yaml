@@ -26,6 +26,11 @@ depth_input: null        # a depth channel in the input: model (the depth networ
                          # at run time), capture (the frames' depth files); null: RGB only. Set
                          # model.net.in_channels to 4 (7 with lines) with it
 depth_weights: null      # the depth network for depth_input=model (null: data/weights/depth.pt)
+aspect_sizes: null       # (H, W) sizes of the training batches, each batch at one, its photos
+                         # cropped to that aspect ratio (griha.data.layout.AspectBatchSampler);
+                         # weights trained so are fed photos at their own aspect ratio
+                         # (LayoutPredictor aspect="fit"); null: every batch at input_size
+aspect_weights: null     # each size's share of the batches; null: equal
 augment:
   flip: 0.5
   rotate_deg: 5.0

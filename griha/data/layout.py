@@ -18,7 +18,7 @@ import lightning as L  # noqa: N812
 import numpy as np
 import torch
 from numpy.typing import NDArray
-from torch.utils.data import DataLoader, Dataset
+from torch.utils.data import DataLoader, Dataset, Sampler
 
 from griha.data.layout_targets import layout_targets
 from griha.data.resample import check_resize, nearest_indices, resize_map
@@ -27,6 +27,8 @@ __all__ = [
     "IMAGE_MEAN",
     "IMAGE_STD",
     "Augment",
+    "AspectBatchSampler",
+    "crop_to_aspect",
     "LayoutDataset",
     "LayoutDataModule",
     "find_captures",
@@ -264,6 +266,101 @@ class Augment:
                 np.ascontiguousarray(depth, dtype=np.float32))
 
 
+def crop_to_aspect(
+    image: NDArray[np.uint8],
+    labels: NDArray[np.uint8],
+    size: tuple[int, int],
+    rng: np.random.Generator | None = None,
+    depth: NDArray[np.float32] | None = None,
+    label_resize: str = "centre",
+) -> tuple[NDArray, ...]:
+    """The largest window of ``size``'s aspect ratio in a photo, at ``size``.
+
+    A narrower ``size`` takes the full height, a wider one the full width (an upright 3:4
+    window of a 160 x 120 photo is 90 x 120: at ``size`` (120, 90) it is not resized, the
+    scale at which :class:`~griha.models.layout_infer.LayoutPredictor` with ``aspect="fit"``
+    feeds an upright 3:4 photo of the same camera).
+
+    Args:
+        image: (H, W, 3) uint8 photo.
+        labels: (H, W) uint8 label map.
+        size: (h, w) output size.
+        rng: draws the window's offset uniformly; None: the centred window.
+        depth: optional (H, W) depth map, cropped alike (nearest) and returned third.
+        label_resize: how the label map is resized (:func:`resize_map`).
+
+    Returns:
+        The (h, w, 3) photo, (h, w) labels and, with ``depth``, (h, w) depth.
+    """
+    import cv2
+
+    H, W = labels.shape
+    h, w = int(size[0]), int(size[1])
+    if w * H <= W * h:  # narrower than the photo: full height
+        ch, cw = H, min(W, max(2, int(round(H * w / h))))
+    else:
+        ch, cw = min(H, max(2, int(round(W * h / w)))), W
+    if rng is None:
+        u0, v0 = (W - cw) // 2, (H - ch) // 2
+    else:
+        u0, v0 = int(rng.integers(0, W - cw + 1)), int(rng.integers(0, H - ch + 1))
+    image = np.ascontiguousarray(image[v0:v0 + ch, u0:u0 + cw])
+    labels = labels[v0:v0 + ch, u0:u0 + cw]
+    if (ch, cw) != (h, w):
+        image = cv2.resize(image, (w, h), interpolation=cv2.INTER_AREA)
+    labels = resize_map(labels, (h, w), label_resize)
+    if depth is None:
+        return image, np.ascontiguousarray(labels)
+    return image, np.ascontiguousarray(labels), resize_map(
+        depth[v0:v0 + ch, u0:u0 + cw], (h, w), "centre").astype(np.float32)
+
+
+class AspectBatchSampler(Sampler):
+    """Shuffled batches of dataset indices, each batch at one input size of several.
+
+    Yields lists of ``(index, (h, w))``: :class:`LayoutDataset` crops those items to that
+    size's aspect ratio (:func:`crop_to_aspect`), so one network learns photos of several
+    aspect ratios at their own shape while a batch stays one tensor.
+
+    Args:
+        n: dataset length.
+        batch_size: items per batch (the last may be smaller).
+        sizes: the (h, w) sizes.
+        weights: each size's share of the batches (normalised).
+        seed: seed of the shuffle and the size draws; each pass over the data (epoch) draws
+            anew from ``seed`` and the number of passes so far.
+    """
+
+    def __init__(self, n: int, batch_size: int, sizes: list[tuple[int, int]],
+                 weights: list[float] | None = None, seed: int = 0) -> None:
+        if n < 1 or batch_size < 1:
+            raise ValueError(f"AspectBatchSampler: n and batch_size must be >= 1, got {n}, "
+                             f"{batch_size}")
+        self.sizes = [(int(h), int(w)) for h, w in sizes]
+        if not self.sizes or any(h < 8 or w < 8 for h, w in self.sizes):
+            raise ValueError(f"data.aspect_sizes: expected (h, w) pairs of at least 8 px, got "
+                             f"{sizes!r}")
+        w = np.ones(len(self.sizes)) if weights is None else np.asarray(weights, float)
+        if w.shape != (len(self.sizes),) or not np.all(np.isfinite(w)) or np.any(w < 0) \
+                or w.sum() <= 0:
+            raise ValueError(f"data.aspect_weights: expected {len(self.sizes)} weights >= 0 "
+                             f"with a positive sum, got {weights!r}")
+        self.weights = torch.as_tensor(w / w.sum(), dtype=torch.float64)
+        self.n, self.batch_size, self.seed = int(n), int(batch_size), int(seed)
+        self.passes = 0
+
+    def __len__(self) -> int:
+        return -(-self.n // self.batch_size)
+
+    def __iter__(self):
+        g = torch.Generator().manual_seed(self.seed * 1_000_003 + self.passes)
+        self.passes += 1
+        order = torch.randperm(self.n, generator=g).tolist()
+        for start in range(0, self.n, self.batch_size):
+            k = int(torch.multinomial(self.weights, 1, generator=g))
+            yield [(i, self.sizes[k]) for i in order[start:start + self.batch_size]]
+
+
 class LayoutDataset(Dataset):
     """Frames with ground-truth layouts of contract captures.
 
@@ -429,19 +526,32 @@ class LayoutDataset(Dataset):
         return hidden_floor_columns(labels, depth, frame.intrinsics.K, np.asarray(q, float),
                                     np.asarray(t, float), cap.floor_y)
 
-    def __getitem__(self, index: int) -> dict[str, torch.Tensor]:
+    def __getitem__(self, index: int | tuple[int, tuple[int, int]]) -> dict[str, torch.Tensor]:
+        """Item ``index``, or ``(index, (h, w))`` at that size.
+
+        The photo is cropped to that size's aspect ratio (:func:`crop_to_aspect`; a random
+        window when augmenting, else the centred one), as :class:`AspectBatchSampler` asks.
+        """
+        index, size = index if isinstance(index, tuple) else (index, self.input_size)
+        size = (int(size[0]), int(size[1]))
         image, labels = self._load(index)
         depth = self._depth(index) if self.depth_input is not None else None
+        rng = None
         if self.augment is not None:
             # torch's generator differs per epoch and per worker, and seed_everything seeds it.
             draw = int(torch.randint(0, 2**31 - 1, ()).item())
             rng = np.random.default_rng([self.seed, index, draw])
+        if size != self.input_size:
+            image, labels, *rest = crop_to_aspect(image, labels, size, rng, depth,
+                                                  self.label_resize)
+            depth = rest[0] if rest else None
+        if self.augment is not None:
             image, labels, *rest = self.augment(image, labels, rng, depth)
             depth = rest[0] if rest else None
         hidden = labels >= HIDDEN_BIT
         labels = labels & (HIDDEN_BIT - 1)
         t = layout_targets(labels, self.boundary_sigma, self.corner_sigma, self.min_area)
-        x = prepare_input(image, self.input_size, self.lines, depth)
+        x = prepare_input(image, size, self.lines, depth)
         weight = np.ones_like(t.boundaries)
         weight[1][hidden] += self.hidden_weight  # channel 1: wall-floor
         return {
@@ -475,6 +585,10 @@ class LayoutDataModule(L.LightningDataModule):
         label_resize: see :class:`LayoutDataset` (also the augmentation's crops).
         depth_input: see :class:`LayoutDataset` (None: RGB only).
         depth_weights: see :class:`LayoutDataset`.
+        aspect_sizes: (h, w) input sizes of the training batches (:class:`AspectBatchSampler`:
+            each batch at one of them, its photos cropped to its aspect ratio); None: every
+            batch at ``input_size``. Validation and test stay at ``input_size``.
+        aspect_weights: each size's share of the training batches (None: equal).
         train_clutter: clutter levels of the synthetic world (``none``, ``light``,
             ``heavy``) whose training captures are kept, read from each capture's
             ``synth.json`` (``options.clutter``); None: every capture. Val and test keep all.
@@ -501,8 +615,12 @@ class LayoutDataModule(L.LightningDataModule):
         train_clutter: list[str] | None = None,
         depth_input: str | None = None,
         depth_weights: str | None = None,
+        aspect_sizes: list[tuple[int, int]] | None = None,
+        aspect_weights: list[float] | None = None,
     ) -> None:
         super().__init__()
+        self.aspect_sizes = None if aspect_sizes is None else [tuple(s) for s in aspect_sizes]
+        self.aspect_weights = None if aspect_weights is None else list(aspect_weights)
         self.roots = list(roots)
         self.train_clutter = None if train_clutter is None else tuple(train_clutter)
         self.splits = tuple(splits)
@@ -545,8 +663,14 @@ class LayoutDataModule(L.LightningDataModule):
         )  # fmt: skip
 
     def train_dataloader(self) -> DataLoader:
-        """Shuffled, augmented training frames."""
-        return self._loader(self.splits[0], True, self.augment)
+        """Shuffled, augmented training frames (batches of several sizes: ``aspect_sizes``)."""
+        if self.aspect_sizes is None:
+            return self._loader(self.splits[0], True, self.augment)
+        ds = self._dataset(self.splits[0], self.augment)
+        sampler = AspectBatchSampler(len(ds), self.batch_size, self.aspect_sizes,
+                                     self.aspect_weights, int(self.kw["seed"]))
+        return DataLoader(ds, batch_sampler=sampler, num_workers=self.num_workers,
+                          persistent_workers=self.num_workers > 0)
 
     def val_dataloader(self) -> DataLoader:
         """Validation frames in order."""

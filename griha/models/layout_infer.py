@@ -16,7 +16,10 @@ from numpy.typing import NDArray
 from griha.models import ModelUnavailableError, default_weights
 from griha.models.layout_post import FittedLayout, fit_layout, select_layout
 
-__all__ = ["LayoutPredictor", "LayoutPrediction"]
+__all__ = ["ASPECTS", "LayoutPredictor", "LayoutPrediction"]
+
+#: how a photo of another aspect ratio than the network input is fed (LayoutPredictor.aspect)
+ASPECTS = ("stretch", "fit")
 
 
 @dataclass
@@ -71,6 +74,13 @@ class LayoutPredictor:
             (:func:`griha.data.layout.depth_channel`): :meth:`predict_full` takes each photo's
             depth map, or runs the depth network on the photos where none is given.
         depth_weights: that depth network's weights (None: the bundled ``depth.pt``).
+        aspect: how a photo whose aspect ratio differs from the input's is fed:
+            ``"stretch"``, resized to ``input_size`` (what networks trained on 4:3 photos
+            alone read best, their crops stretched back); ``"fit"``, at its own aspect ratio,
+            the largest size that fits inside ``input_size`` (an upright 3:4 photo at 90 x 120
+            for a 160 x 120 input, a 16:9 one at 160 x 90), which keeps the scale of a crop
+            of the input: for networks trained on such crops (``data.aspect_sizes``). The
+            default is the weights file's ``meta.aspect`` (``"stretch"`` without it).
     """
 
     def __init__(
@@ -91,7 +101,10 @@ class LayoutPredictor:
         map_offset: float = 0.0,
         depth_input: bool = False,
         depth_weights: str | Path | None = None,
+        aspect: str = "stretch",
     ) -> None:
+        if aspect not in ASPECTS:
+            raise ValueError(f"aspect must be one of {ASPECTS}, got {aspect!r}")
         for name, value in (("type_fit_weight", type_fit_weight), ("floor_anchor", floor_anchor),
                             ("ceiling_anchor", ceiling_anchor),
                             ("floor_huber_low", floor_huber_low),
@@ -117,6 +130,22 @@ class LayoutPredictor:
         self.depth_input = bool(depth_input)
         self.depth_weights = depth_weights
         self._depth_predictor = None
+        self.aspect = aspect
+
+    def input_size_for(self, shape: tuple[int, ...]) -> tuple[int, int]:
+        """(H, W) network input for a photo of ``shape`` (H, W, ...).
+
+        ``aspect="stretch"``, or a photo within 2 % of the input's aspect ratio:
+        ``input_size``. ``"fit"``: the photo's aspect ratio inside the input's box, the
+        full height for a narrower photo, the full width for a wider one (at least 8 px).
+        """
+        H, W = self.input_size
+        h, w = int(shape[0]), int(shape[1])
+        if self.aspect == "stretch" or abs(np.log((w / h) / (W / H))) <= 0.02:
+            return H, W
+        if w / h < W / H:
+            return H, max(8, int(round(H * w / h)))
+        return max(8, int(round(W * h / w))), W
 
     @classmethod
     def from_weights(
@@ -143,6 +172,7 @@ class LayoutPredictor:
         meta = blob.get("meta", {})
         kwargs.setdefault("use_room_type_head", meta.get("use_room_type_head", True))
         kwargs.setdefault("depth_input", bool(blob.get("depth_input", False)))
+        kwargs.setdefault("aspect", meta.get("aspect", "stretch"))
         return cls(net, blob["input_size"], blob["lines"], device=device, **kwargs)
 
     def _depths(self, images: list[NDArray[np.uint8]],
@@ -172,49 +202,62 @@ class LayoutPredictor:
             depths: for a ``depth_input`` network, each photo's (H', W') Z depth (any size
                 and scale); None: the depth network's. Ignored by an RGB network.
         """
-        from griha.data.layout import prepare_input
-
         for i, im in enumerate(images):
             if not (isinstance(im, np.ndarray) and im.ndim == 3 and im.shape[2] == 3
                     and im.dtype == np.uint8):  # fmt: skip
                 shape = getattr(im, "shape", None)
                 raise ValueError(f"images[{i}]: expected (H, W, 3) uint8 RGB, got {shape}")
         depths = self._depths(images, depths)
-        out: list[LayoutPrediction] = []
-        for start in range(0, len(images), self.batch_size):
-            chunk = images[start:start + self.batch_size]
-            dchunk = [None] * len(chunk) if depths is None else depths[start:start + len(chunk)]
-            x = torch.from_numpy(np.stack([prepare_input(im, self.input_size, self.lines, d)
-                                           for im, d in zip(chunk, dchunk, strict=True)])
-                                 ).to(self.device)  # fmt: skip
-            res = self.net(x)
-            boundary = torch.sigmoid(res["boundary"].float())
-            corner = torch.sigmoid(res["corner"].float())
-            probs = torch.softmax(res["room_type"].float(), 1)
-            if self.flip_tta:
-                # The line maps of a mirrored photo are the mirrored line maps.
-                res_f = self.net(torch.flip(x, dims=[3]))
-                boundary = 0.5 * (boundary + torch.flip(torch.sigmoid(res_f["boundary"].float()),
-                                                        dims=[3]))  # fmt: skip
-                corner = 0.5 * (corner + torch.flip(torch.sigmoid(res_f["corner"].float()),
+        out: list[LayoutPrediction | None] = [None] * len(images)
+        groups: dict[tuple[int, int], list[int]] = {}  # photos batched by input size
+        for i, im in enumerate(images):
+            groups.setdefault(self.input_size_for(im.shape), []).append(i)
+        for size, members in groups.items():
+            for start in range(0, len(members), self.batch_size):
+                idx = members[start:start + self.batch_size]
+                preds = self._predict_batch([images[i] for i in idx], size,
+                                            [None if depths is None else depths[i] for i in idx])
+                for i, p in zip(idx, preds, strict=True):
+                    out[i] = p
+        return out  # type: ignore[return-value]
+
+    def _predict_batch(self, chunk: list[NDArray[np.uint8]], size: tuple[int, int],
+                       dchunk: list) -> list[LayoutPrediction]:
+        """:meth:`predict_full` of photos that share the network input ``size``."""
+        from griha.data.layout import prepare_input
+
+        x = torch.from_numpy(np.stack([prepare_input(im, size, self.lines, d)
+                                       for im, d in zip(chunk, dchunk, strict=True)])
+                             ).to(self.device)  # fmt: skip
+        res = self.net(x)
+        boundary = torch.sigmoid(res["boundary"].float())
+        corner = torch.sigmoid(res["corner"].float())
+        probs = torch.softmax(res["room_type"].float(), 1)
+        if self.flip_tta:
+            # The line maps of a mirrored photo are the mirrored line maps.
+            res_f = self.net(torch.flip(x, dims=[3]))
+            boundary = 0.5 * (boundary + torch.flip(torch.sigmoid(res_f["boundary"].float()),
                                                     dims=[3]))  # fmt: skip
-                probs = 0.5 * (probs + torch.softmax(res_f["room_type"].float(), 1))
-            boundary = boundary.cpu().numpy()
-            corner = corner.cpu().numpy()
-            probs = probs.cpu().numpy()
-            # mirrored and averaged maps lie as far left as right of the content
-            offset = (0.0 if self.flip_tta else self.map_offset, self.map_offset)
-            for k, im in enumerate(chunk):
-                anchor = {"corner": corner[k], "floor_anchor": self.floor_anchor,
-                          "ceiling_anchor": self.ceiling_anchor,
-                          "floor_huber_low": self.floor_huber_low or None,
-                          "anchor_radius": self.anchor_radius, "anchor_min": self.anchor_min}
-                if self.use_room_type_head:
-                    fitted = select_layout(boundary[k], probs[k], self.type_fit_weight, **anchor)
-                else:
-                    fitted = fit_layout(boundary[k], None, **anchor)
-                out.append(LayoutPrediction(fitted.label_map(im.shape[:2], offset), boundary[k],
-                                            corner[k], probs[k], fitted))  # fmt: skip
+            corner = 0.5 * (corner + torch.flip(torch.sigmoid(res_f["corner"].float()),
+                                                dims=[3]))  # fmt: skip
+            probs = 0.5 * (probs + torch.softmax(res_f["room_type"].float(), 1))
+        boundary = boundary.cpu().numpy()
+        corner = corner.cpu().numpy()
+        probs = probs.cpu().numpy()
+        # mirrored and averaged maps lie as far left as right of the content
+        offset = (0.0 if self.flip_tta else self.map_offset, self.map_offset)
+        out: list[LayoutPrediction] = []
+        for k, im in enumerate(chunk):
+            anchor = {"corner": corner[k], "floor_anchor": self.floor_anchor,
+                      "ceiling_anchor": self.ceiling_anchor,
+                      "floor_huber_low": self.floor_huber_low or None,
+                      "anchor_radius": self.anchor_radius, "anchor_min": self.anchor_min}
+            if self.use_room_type_head:
+                fitted = select_layout(boundary[k], probs[k], self.type_fit_weight, **anchor)
+            else:
+                fitted = fit_layout(boundary[k], None, **anchor)
+            out.append(LayoutPrediction(fitted.label_map(im.shape[:2], offset), boundary[k],
+                                        corner[k], probs[k], fitted))  # fmt: skip
         return out
 
     def predict(self, images: list[NDArray[np.uint8]],

@@ -169,8 +169,10 @@ def export_run_weights(net: nn.Module, cfg: Any, path: str | Path, **meta: Any) 
 
     ``model.net`` (the constructor arguments), ``data.input_size`` / ``lines`` /
     ``depth_input``,
-    ``model.use_room_type_head``, ``task``, ``seed`` and ``data.label_resize`` (how the
-    training targets were resized: a config without it predates the choice, ``"opencv"``);
+    ``model.use_room_type_head``, ``task``, ``seed``, ``data.label_resize`` (how the
+    training targets were resized: a config without it predates the choice, ``"opencv"``)
+    and ``aspect`` (``"fit"`` where ``data.aspect_sizes`` trained photos at their own aspect
+    ratio, else ``"stretch"``: how the predictor feeds photos of other aspect ratios);
     ``meta`` adds to the metadata.
     """
     from omegaconf import OmegaConf
@@ -182,7 +184,8 @@ def export_run_weights(net: nn.Module, cfg: Any, path: str | Path, **meta: Any) 
                        "depth_input": cfg.data.get("depth_input") is not None},
         path, task=cfg.get("task"), seed=int(cfg.seed),
         use_room_type_head=bool(cfg.model.get("use_room_type_head", True)),
-        label_resize=str(cfg.data.get("label_resize", "opencv")), **meta,
+        label_resize=str(cfg.data.get("label_resize", "opencv")),
+        aspect="fit" if cfg.data.get("aspect_sizes") else "stretch", **meta,
     )  # fmt: skip
 
 
