@@ -19,5 +19,5 @@ model:
   optimizer:
     lr: 1.0e-4
 trainer:
-  max_steps: 4000
+  max_steps: 9000
   max_time: "00:00:58:00"
