@@ -235,6 +235,34 @@ def test_predictor_sizes_batches_and_errors(weights, tmp_path):
         LayoutPredictor.from_weights(tmp_path / "junk.pt")
 
 
+def test_fit_aspect_feeds_each_photo_at_its_own_shape(weights, tmp_path):
+    """``aspect="fit"``: a photo within 2 % of the input's aspect ratio at the input's size,
+    a narrower one at the full input height, a wider one at the full width (hand-worked for
+    the 32 x 48 input); photos are batched by input size and come back in order, at their
+    own sizes. The weights file's ``meta.aspect`` is the default."""
+    stretch = LayoutPredictor.from_weights(weights)
+    fit = LayoutPredictor.from_weights(weights, aspect="fit")
+    assert stretch.aspect == "stretch" and stretch.input_size_for((64, 48, 3)) == (32, 48)
+    assert fit.input_size_for((64, 96, 3)) == (32, 48)
+    assert fit.input_size_for((65, 96, 3)) == (32, 48)  # within 2 %
+    assert fit.input_size_for((64, 48, 3)) == (32, 24)  # 3:4: 32 * 48 / 64
+    assert fit.input_size_for((36, 64, 3)) == (27, 48)  # 16:9: 48 * 36 / 64
+    assert fit.input_size_for((64, 4, 3)) == (32, 8)  # at least 8 px
+    images = [np.full((64, 48, 3), 90, np.uint8), np.full((64, 96, 3), 90, np.uint8),
+              np.full((64, 48, 3), 30, np.uint8)]
+    maps = fit.predict_full(images)
+    assert [m.labels.shape for m in maps] == [(64, 48), (64, 96), (64, 48)]
+    assert maps[0].boundary.shape[-2:] == (32, 24) and maps[1].boundary.shape[-2:] == (32, 48)
+    np.testing.assert_array_equal(maps[1].boundary, stretch.predict_full(images[1:2])[0].boundary)
+    np.testing.assert_array_equal(maps[2].boundary, fit.predict_full(images[2:])[0].boundary)
+    with pytest.raises(ValueError, match="aspect"):
+        LayoutPredictor.from_weights(weights, aspect="keep")
+    blob = torch.load(weights, weights_only=False)
+    blob["meta"]["aspect"] = "fit"
+    torch.save(blob, tmp_path / "fit.pt")
+    assert LayoutPredictor.from_weights(tmp_path / "fit.pt").aspect == "fit"
+
+
 def test_griha_layout_command(weights, tmp_path):
     img = tmp_path / "photo.png"
     Image.fromarray(np.full((48, 64, 3), 120, np.uint8)).save(img)
