@@ -30,7 +30,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="furniture level (default: the preset's)")
     parser.add_argument("--device", default=None,
                         help=f"camera profile, one of {sorted(DEVICES)} (default: from the seed)")
-    parser.add_argument("--width", type=int, default=640, help="image width (4:3 with --height)")
+    parser.add_argument("--width", type=int, default=640,
+                        help="image width (4:3 with --height, or 3:4: a phone held upright)")
     parser.add_argument("--height", type=int, default=480, help="image height")
     parser.add_argument("--views-per-corner", type=int, default=1,
                         help="corner photos per corner (training sets may take more)")

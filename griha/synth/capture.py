@@ -71,7 +71,10 @@ class SynthOptions:
         seed: the seed; everything is deterministic from it.
         clutter: ``none``, ``light``, ``heavy`` or None for the preset's default.
         device: device profile name, or None to draw one from the seed.
-        width, height: image size (4:3; intrinsics are scaled from 640x480).
+        width, height: image size, 4:3 (intrinsics scaled from the device's at 640x480), or
+            3:4 for the phone held upright: the photo as a portrait-held phone's app shows
+            it, a vertical field of view as wide as the landscape's horizontal one (the
+            device's intrinsics at ``height`` x ``width``, transposed).
         pose_noise: the drift model (``PoseNoise(enabled=False)`` for exact poses).
         views_per_corner: corner photos per corner (1 in the paper's protocol).
         write_floor_y: write ``floor_y`` (known floor) or leave it null.
@@ -168,15 +171,21 @@ def synthesize_capture(out_dir: str | Path, options: SynthOptions, *, overwrite:
         raise ValueError(f"image size {options.width}x{options.height} is too small")
     if options.views_per_corner < 1:
         raise ValueError(f"views_per_corner must be at least 1, got {options.views_per_corner}")
-    if abs(options.width * 3 - options.height * 4) > 4:
-        raise ValueError(f"image size {options.width}x{options.height} is not 4:3")
+    upright = options.height > options.width
+    if abs(max(options.width, options.height) * 3 - min(options.width, options.height) * 4) > 4:
+        raise ValueError(f"image size {options.width}x{options.height} is not 4:3 or 3:4")
     seed = options.seed
     if options.device is None:
         names = sorted(DEVICES)
         device = DEVICES[names[int(_rng(seed, "device").integers(len(names)))]]
     else:
         device = get_device(options.device)
-    K: Intrinsics = device.intrinsics(options.width, options.height)
+    if upright:  # the phone held upright: its landscape sensor turned a quarter clockwise
+        S = device.intrinsics(options.height, options.width)
+        K = Intrinsics(options.width, options.height, fx=S.fy, fy=S.fx, cx=S.height - 1 - S.cy,
+                       cy=S.cx)
+    else:
+        K = device.intrinsics(options.width, options.height)
     vfov = 2 * np.arctan(K.height / 2 / K.fy)
 
     sampler = None

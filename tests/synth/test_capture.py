@@ -63,8 +63,28 @@ def test_bad_arguments_are_clear_errors(tmp_path):
         synthesize_capture(tmp_path / "b", SynthOptions(device="Nokia 3310", **SMALL))
     with pytest.raises(ValueError, match="views_per_corner"):
         synthesize_capture(tmp_path / "d", SynthOptions(views_per_corner=0, **SMALL))
-    with pytest.raises(ValueError, match="not 4:3"):
+    with pytest.raises(ValueError, match="not 4:3 or 3:4"):
         synthesize_capture(tmp_path / "c", SynthOptions(width=100, height=100))
+
+
+def test_upright_photos_are_the_turned_sensor_and_exact(exact_captures, tmp_path):
+    """A 3:4 capture is the phone held upright: the device's landscape intrinsics at 96 x 72
+    transposed (a quarter turn clockwise: cx = 71 - cy, cy = cx), square pixels, and its
+    wall-floor boundary lies on the true walls as a landscape capture's does."""
+    land = read_capture(exact_captures["offices"])
+    up_dir = tmp_path / "upright"
+    synthesize_capture(up_dir, SynthOptions(preset="offices", seed=3, clutter="none",
+                                            pose_noise=PoseNoise(enabled=False), width=72,
+                                            height=96))
+    up = read_capture(up_dir)
+    a, b = land.intrinsics, up.intrinsics
+    assert (b.width, b.height) == (72, 96) and land.device_model == up.device_model
+    assert (b.fx, b.fy) == pytest.approx((a.fy, a.fx)) and b.fx == pytest.approx(b.fy)
+    assert (b.cx, b.cy) == pytest.approx((71 - a.cy, a.cx))
+    assert up.load_image(up.frames[0]).shape == (96, 72, 3)
+    dists, heights = _boundary_distances(up_dir)
+    assert len(dists) > 200 and np.median(dists) < 0.02
+    assert np.median(heights) < 0.15 and np.min(heights) > -0.01
 
 
 TWO_OFFICES = replace(PRESETS["offices"], n_rooms=(2, 2))
