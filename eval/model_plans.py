@@ -10,8 +10,9 @@ layout: a single room whose photos see almost no floor moves a preset's mean by 
 This pools captures the layout network never saw in training (the synthetic world's test split,
 its train split, which trains depth and doors but not layout, and optionally the benchmark
 floors that ``eval/tables.py`` cached) and runs the pipeline in-process on each,
-``layout="model"`` with the depth network's depth where the back end reads depth
-(``ceiling_depth_check``; ``--depth oracle``: the capture's depth files) and no doors (doors do
+``layout="model"`` (``--layout oracle``: the capture's layout files) with the depth network's
+depth where the back end reads depth (``ceiling_depth_check``; ``--depth oracle``: the
+capture's depth files) and no doors (doors do
 not move rooms), once per variant. A variant is ``NAME`` or ``NAME:KEY=VALUE,KEY=VALUE`` with
 :class:`griha.pipeline.PlanOptions` fields (values parsed as Python literals, ``true`` /
 ``false`` / ``none`` accepted; ``ceiling_height=truth``: the mean true height of the
@@ -127,6 +128,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--variant", action="append", default=None)
     ap.add_argument("--layout-weights", type=Path, default=None,
                     help="layout weights file (default: the bundled data/weights/layout.pt)")
+    ap.add_argument("--layout", choices=["model", "oracle"], default="model",
+                    help="the layout network's layouts, or the capture's layout files (the "
+                         "geometry's own error on the same captures)")
     ap.add_argument("--depth", choices=["oracle", "model"], default="model",
                     help="depth where the back end reads it (ceiling_depth_check): the "
                          "bundled depth network or the capture's depth files")
@@ -167,8 +171,9 @@ def main(argv: list[str] | None = None) -> int:
                 with warnings.catch_warnings():
                     warnings.simplefilter("ignore")
                     options = PlanOptions(**opts)
-                    key = stage1_key("floorplane", args.depth, "model", "none", options, weights)
-                    res = make_plan(capture, layout="model", depth=args.depth, doors="none",
+                    key = stage1_key("floorplane", args.depth, args.layout, "none", options,
+                                     weights)
+                    res = make_plan(capture, layout=args.layout, depth=args.depth, doors="none",
                                     options=options, weights=weights, inputs=done.get(key))
                     done[key] = res.inputs
                 s = score_plan(res.plan, capture.ground_truth)
@@ -194,7 +199,7 @@ def main(argv: list[str] | None = None) -> int:
         f"Command: `python eval/model_plans.py {' '.join(sys.argv[1:] if argv is None else argv)}`"
         "  ",
         f"Commit: `{git_commit()}`; {time.time() - t0:.0f} s. Per capture: `make_plan(layout="
-        f"'model', depth='{args.depth}', doors='none')` (layout weights "
+        f"'{args.layout}', depth='{args.depth}', doors='none')` (layout weights "
         f"`{args.layout_weights or 'data/weights/layout.pt'}`), "
         + ("**true poses** (from `synth.json`), " if args.poses == "true" else "")
         + ("**without `floor_y`** (the floor from the depth network; no floor height "
