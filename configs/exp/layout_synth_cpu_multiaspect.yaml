@@ -19,5 +19,6 @@ model:
   optimizer:
     lr: 1.0e-4
 trainer:
+  max_epochs: 2     # 5030 steps an epoch: max_steps ends the run
   max_steps: 9000
   max_time: "00:00:58:00"

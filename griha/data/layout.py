@@ -28,6 +28,7 @@ __all__ = [
     "IMAGE_STD",
     "Augment",
     "AspectBatchSampler",
+    "EpochShuffle",
     "crop_to_aspect",
     "LayoutDataset",
     "LayoutDataModule",
@@ -315,6 +316,33 @@ def crop_to_aspect(
         depth[v0:v0 + ch, u0:u0 + cw], (h, w), "centre").astype(np.float32)
 
 
+class EpochShuffle(Sampler):
+    """The indices ``0 .. n - 1`` in an order drawn from ``seed`` and the epoch.
+
+    Each iteration is the next epoch unless :meth:`set_epoch` said which (Lightning calls it on
+    a loader's ``batch_sampler.sampler``, so a resumed run goes on where it was).
+    """
+
+    def __init__(self, n: int, seed: int = 0) -> None:
+        self.n, self.seed, self.epoch = int(n), int(seed), 0
+
+    def __len__(self) -> int:
+        return self.n
+
+    def set_epoch(self, epoch: int) -> None:
+        """Draw the next iteration as epoch ``epoch``."""
+        self.epoch = int(epoch)
+
+    def generator(self, stream: int) -> torch.Generator:
+        """A generator of this epoch's draws, one stream per use (0: the order)."""
+        return torch.Generator().manual_seed((self.seed * 1_000_003 + self.epoch) * 7 + stream)
+
+    def __iter__(self):
+        order = torch.randperm(self.n, generator=self.generator(0)).tolist()
+        self.epoch += 1
+        return iter(order)
+
+
 class AspectBatchSampler(Sampler):
     """Shuffled batches of dataset indices, each batch at one input size of several.
 
@@ -327,8 +355,8 @@ class AspectBatchSampler(Sampler):
         batch_size: items per batch (the last may be smaller).
         sizes: the (h, w) sizes.
         weights: each size's share of the batches (normalised).
-        seed: seed of the shuffle and the size draws; each pass over the data (epoch) draws
-            anew from ``seed`` and the number of passes so far.
+        seed: seed of the order (:class:`EpochShuffle`, ``sampler``) and of the size draws,
+            both drawn anew each epoch.
     """
 
     def __init__(self, n: int, batch_size: int, sizes: list[tuple[int, int]],
@@ -346,17 +374,16 @@ class AspectBatchSampler(Sampler):
             raise ValueError(f"data.aspect_weights: expected {len(self.sizes)} weights >= 0 "
                              f"with a positive sum, got {weights!r}")
         self.weights = torch.as_tensor(w / w.sum(), dtype=torch.float64)
-        self.n, self.batch_size, self.seed = int(n), int(batch_size), int(seed)
-        self.passes = 0
+        self.batch_size = int(batch_size)
+        self.sampler = EpochShuffle(n, seed)
 
     def __len__(self) -> int:
-        return -(-self.n // self.batch_size)
+        return -(-len(self.sampler) // self.batch_size)
 
     def __iter__(self):
-        g = torch.Generator().manual_seed(self.seed * 1_000_003 + self.passes)
-        self.passes += 1
-        order = torch.randperm(self.n, generator=g).tolist()
-        for start in range(0, self.n, self.batch_size):
+        g = self.sampler.generator(1)  # this epoch's sizes
+        order = list(self.sampler)
+        for start in range(0, len(order), self.batch_size):
             k = int(torch.multinomial(self.weights, 1, generator=g))
             yield [(i, self.sizes[k]) for i in order[start:start + self.batch_size]]
 

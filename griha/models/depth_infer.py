@@ -90,6 +90,14 @@ class DepthPredictor:
         flip_tta: also run the mirrored photo and average the two outputs (the mirrored one
             mirrored back) in the network's output space, before conversion to metres (as
             DenseDepth's own evaluation does).
+        aspect: how a photo whose aspect ratio differs from ``image_size``'s is fed:
+            ``"stretch"``, resized to ``image_size``; ``"fit"``, resized alike in both
+            directions to the largest size inside ``image_size`` (an upright 3:4 photo at
+            90 x 120 for a 160 x 120 input; the network is fully convolutional), so that its
+            focal length is one number in input pixels. With ``focal_norm`` the depth is then
+            scaled by the photo's focal length in input pixels over the training one,
+            ``(fx / W) * w_in / (focal_norm * image_size[0])``; at the input's aspect ratio
+            both ways are the same.
     """
 
     def __init__(
@@ -101,7 +109,11 @@ class DepthPredictor:
         device: str | torch.device = "cpu",
         focal_norm: float | None = None,
         flip_tta: bool = False,
+        aspect: str = "stretch",
     ) -> None:
+        if aspect not in ("stretch", "fit"):
+            raise ValueError(f"aspect must be 'stretch' or 'fit', got {aspect!r}")
+        self.aspect = aspect
         self.flip_tta = bool(flip_tta)
         self.focal_norm = focal_norm
         self.net = net.to(device).eval()
@@ -145,6 +157,20 @@ class DepthPredictor:
         return cls(net, norm, blob["image_size"], batch_size=batch_size, device=device,
                    focal_norm=blob.get("focal_norm"), **kwargs)
 
+    def input_size_for(self, shape: Sequence[int]) -> tuple[int, int]:
+        """(W, H) network input of a photo of ``shape`` (H, W, ...).
+
+        ``image_size``, or with ``aspect="fit"`` the photo's aspect ratio inside it (within
+        2 % of its aspect ratio: ``image_size``).
+        """
+        W, H = self.image_size
+        h, w = int(shape[0]), int(shape[1])
+        if self.aspect == "stretch" or abs(np.log((w / h) / (W / H))) <= 0.02:
+            return W, H
+        if w / h < W / H:
+            return max(8, int(round(H * w / h))), H
+        return W, max(8, int(round(W * h / w)))
+
     @torch.no_grad()
     def predict(self, images: Sequence[NDArray[np.uint8]],
                 focal: Sequence[float] | None = None) -> list[NDArray[np.float32]]:
@@ -160,11 +186,10 @@ class DepthPredictor:
         """
         import cv2
 
-        w, h = self.image_size
         if focal is not None and len(focal) != len(images):
             raise ValueError(f"focal: expected {len(images)} values (one per photo), got "
                              f"{len(focal)}")
-        batch: list[NDArray[np.uint8]] = []
+        groups: dict[tuple[int, int], list[int]] = {}  # photos batched by input size
         for i, img in enumerate(images):
             img = np.asarray(img)
             if img.ndim != 3 or img.shape[2] != 3 or img.dtype != np.uint8:
@@ -172,21 +197,26 @@ class DepthPredictor:
                     f"images[{i}]: expected an (H, W, 3) uint8 RGB array, got "
                     f"{img.dtype} {img.shape}"
                 )
-            batch.append(cv2.resize(img, (w, h), interpolation=cv2.INTER_AREA))
-        out: list[NDArray[np.float32]] = []
-        for start in range(0, len(batch), self.batch_size):
-            chunk = np.stack(batch[start : start + self.batch_size])
-            x = torch.from_numpy(chunk).to(self.device).permute(0, 3, 1, 2).float() / 255.0
-            y = self.net(x)
-            if self.flip_tta:
-                y = 0.5 * (y + torch.flip(self.net(torch.flip(x, dims=[3])), dims=[3]))
-            y = torch.nn.functional.interpolate(y, size=(h, w), mode="bilinear",
-                                                align_corners=False)
-            depth = self.norm.to_metres(y)[:, 0].float().cpu().numpy()
-            for j, d in enumerate(depth):
-                src = images[start + j]
-                if self.focal_norm is not None and focal is not None:
-                    d = d * np.float32(focal[start + j] / self.focal_norm)
-                size = (src.shape[1], src.shape[0])
-                out.append(cv2.resize(d, size, interpolation=cv2.INTER_LINEAR).astype(np.float32))
-        return out
+            groups.setdefault(self.input_size_for(img.shape), []).append(i)
+        out: list[NDArray[np.float32] | None] = [None] * len(images)
+        for (w, h), members in groups.items():
+            for start in range(0, len(members), self.batch_size):
+                idx = members[start:start + self.batch_size]
+                chunk = np.stack([cv2.resize(np.asarray(images[i]), (w, h),
+                                             interpolation=cv2.INTER_AREA) for i in idx])
+                x = torch.from_numpy(chunk).to(self.device).permute(0, 3, 1, 2).float() / 255.0
+                y = self.net(x)
+                if self.flip_tta:
+                    y = 0.5 * (y + torch.flip(self.net(torch.flip(x, dims=[3])), dims=[3]))
+                y = torch.nn.functional.interpolate(y, size=(h, w), mode="bilinear",
+                                                    align_corners=False)
+                depth = self.norm.to_metres(y)[:, 0].float().cpu().numpy()
+                for i, d in zip(idx, depth, strict=True):
+                    src = images[i]
+                    if self.focal_norm is not None and focal is not None:
+                        # the photo's focal length in input pixels over the training one
+                        d = d * np.float32(focal[i] * w / (self.focal_norm * self.image_size[0]))
+                    size = (src.shape[1], src.shape[0])
+                    out[i] = cv2.resize(d, size, interpolation=cv2.INTER_LINEAR).astype(
+                        np.float32)
+        return out  # type: ignore[return-value]

@@ -117,6 +117,8 @@ def test_aspect_batch_sampler_batches_one_size_each():
     assert second != first  # each pass draws anew...
     again = AspectBatchSampler(10, 4, sizes, [0.5, 0.25, 0.25], seed=3)
     assert list(again) == first and list(again) == second  # ...reproducibly
+    again.sampler.set_epoch(1)  # as Lightning does (batch_sampler.sampler), also on resuming
+    assert list(again) == second
     many = AspectBatchSampler(4000, 1, sizes, [0.5, 0.25, 0.25], seed=0)
     share = np.mean([b[0][1] == (12, 16) for b in many])
     assert abs(share - 0.5) < 0.04
