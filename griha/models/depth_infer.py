@@ -94,10 +94,14 @@ class DepthPredictor:
             ``"stretch"``, resized to ``image_size``; ``"fit"``, resized alike in both
             directions to the largest size inside ``image_size`` (an upright 3:4 photo at
             90 x 120 for a 160 x 120 input; the network is fully convolutional), so that its
-            focal length is one number in input pixels. With ``focal_norm`` the depth is then
-            scaled by the photo's focal length in input pixels over the training one,
-            ``(fx / W) * w_in / (focal_norm * image_size[0])``; at the input's aspect ratio
-            both ways are the same.
+            focal length is one number in input pixels. With ``focal_norm`` the depth is
+            scaled by the photo's vertical focal length in input pixels over the training
+            one, ``(fx / W) * (W / H) * h_in / (focal_norm * image_size[0])`` (square
+            pixels): what sets a stretched photo's depth scale is the vertical one (the
+            floor's rows), not the horizontal one (upright 3:4 photos stretched to 4:3 came
+            out 1.7-1.85 times too far with the horizontal one,
+            ``results/depth_aspect_horizontal_focal.md``). At the input's aspect ratio every
+            rule gives ``(fx / W) / focal_norm``.
     """
 
     def __init__(
@@ -214,8 +218,10 @@ class DepthPredictor:
                 for i, d in zip(idx, depth, strict=True):
                     src = images[i]
                     if self.focal_norm is not None and focal is not None:
-                        # the photo's focal length in input pixels over the training one
-                        d = d * np.float32(focal[i] * w / (self.focal_norm * self.image_size[0]))
+                        # the photo's vertical focal length in input pixels over the training
+                        # one (square pixels: fy / H = (fx / W) * W / H)
+                        fy_in = focal[i] * src.shape[1] / src.shape[0] * h
+                        d = d * np.float32(fy_in / (self.focal_norm * self.image_size[0]))
                     size = (src.shape[1], src.shape[0])
                     out[i] = cv2.resize(d, size, interpolation=cv2.INTER_LINEAR).astype(
                         np.float32)
