@@ -92,3 +92,33 @@ def test_flip_tta_is_mirror_consistent_and_averages():
     y = 0.5 * ((2.0 + 20.0 * g * ramp) + (2.0 + 20.0 * g * ramp[:, ::-1]))
     np.testing.assert_allclose(a, np.clip(10.0 / y, 0.1, 10.0), rtol=1e-4)
     assert not np.allclose(a, plain.predict([img])[0])
+
+
+def test_photos_of_other_aspect_ratios_scale_by_the_vertical_focal_length():
+    """A network whose output is a constant 2 m for its training focal length (fx / W = 0.75
+    at 64 x 48). ``stretch``: an upright 3:4 photo of the same camera turned (48 x 64, fx / W =
+    0.75 * 64 / 48) has a vertical focal length of 48 px in the photo, 48 * 48 / 64 = 36 px
+    stretched to the input against 48 for a 64 x 48 photo: 2 * 36 / 48 = 1.5 m (the
+    horizontal rule would give 2 * (1.0 / 0.75) = 2.67 m). ``fit``: fed at 36 x 48, its focal
+    length in input pixels is the same 36 px: 1.5 m too, and the net sees 36 x 48."""
+    seen = []
+
+    class Flat(torch.nn.Module):
+        def forward(self, x):
+            seen.append(tuple(x.shape[-2:]))
+            return torch.full((x.shape[0], 1, x.shape[2] // 2, x.shape[3] // 2), 5.0)  # 10 / 2
+
+    norm = DepthNormalisation("inverse", 0.1, 10.0)
+    land = np.zeros((48, 64, 3), np.uint8)
+    upright = np.zeros((64, 48, 3), np.uint8)
+    for aspect in ("stretch", "fit"):
+        pred = DepthPredictor(Flat(), norm, (64, 48), focal_norm=0.75, aspect=aspect)
+        a, b = pred.predict([land, upright], focal=[0.75, 0.75 * 64 / 48])
+        assert a.shape == (48, 64) and b.shape == (64, 48)
+        np.testing.assert_allclose(a, 2.0, rtol=1e-5)
+        np.testing.assert_allclose(b, 1.5, rtol=1e-5)
+    assert seen == [(48, 64), (48, 64), (48, 36)]  # stretch: one batch; fit: two
+    assert DepthPredictor(Flat(), norm, (64, 48), aspect="fit").input_size_for((36, 64)) == \
+        (64, 36)
+    with pytest.raises(ValueError, match="aspect"):
+        DepthPredictor(Flat(), norm, (64, 48), aspect="keep")
