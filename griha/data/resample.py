@@ -16,7 +16,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["RESIZES", "check_resize", "nearest_indices", "resize_map", "resize_nearest"]
+__all__ = ["RESIZES", "check_resize", "fit_size", "nearest_indices", "resize_map",
+           "resize_nearest"]
 
 #: How a training target map is brought to the network's size: ``"centre"``
 #: (:func:`resize_nearest`) or ``"opencv"`` (OpenCV's ``INTER_NEAREST``, the first pixel of each
@@ -97,3 +98,25 @@ def resize_map(a: NDArray, size: tuple[int, int], how: str = "centre") -> NDArra
 
     return cv2.resize(np.ascontiguousarray(a), (int(size[1]), int(size[0])),
                       interpolation=cv2.INTER_NEAREST)
+
+
+def fit_size(shape: tuple[int, ...], box: tuple[int, int], tolerance: float = 0.02,
+             minimum: int = 8) -> tuple[int, int]:
+    """(h, w) of a photo of ``shape`` (H, W, ...) fitted inside ``box`` = (H, W).
+
+    At the photo's own aspect ratio: the full height for a narrower photo, the full width for
+    a wider one. A photo within ``tolerance`` (relative) of the box's aspect ratio gets the
+    box itself; neither side is under ``minimum`` pixels.
+
+    >>> fit_size((240, 180), (120, 160)), fit_size((180, 320), (120, 160))
+    ((120, 90), (90, 160))
+    >>> fit_size((3000, 4000, 3), (120, 160)), fit_size((241, 320), (120, 160))
+    ((120, 160), (120, 160))
+    """
+    H, W = int(box[0]), int(box[1])
+    h, w = int(shape[0]), int(shape[1])
+    if abs(np.log((w / h) / (W / H))) <= tolerance:
+        return H, W
+    if w / h < W / H:
+        return H, max(minimum, int(round(H * w / h)))
+    return max(minimum, int(round(W * h / w))), W

@@ -167,13 +167,12 @@ class DepthPredictor:
         ``image_size``, or with ``aspect="fit"`` the photo's aspect ratio inside it (within
         2 % of its aspect ratio: ``image_size``).
         """
-        W, H = self.image_size
-        h, w = int(shape[0]), int(shape[1])
-        if self.aspect == "stretch" or abs(np.log((w / h) / (W / H))) <= 0.02:
-            return W, H
-        if w / h < W / H:
-            return max(8, int(round(H * w / h))), H
-        return W, max(8, int(round(W * h / w)))
+        from griha.data.resample import fit_size
+
+        if self.aspect == "stretch":
+            return self.image_size
+        h, w = fit_size(shape, self.image_size[::-1])
+        return w, h
 
     @torch.no_grad()
     def predict(self, images: Sequence[NDArray[np.uint8]],

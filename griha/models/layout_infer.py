@@ -139,13 +139,9 @@ class LayoutPredictor:
         ``input_size``. ``"fit"``: the photo's aspect ratio inside the input's box, the
         full height for a narrower photo, the full width for a wider one (at least 8 px).
         """
-        H, W = self.input_size
-        h, w = int(shape[0]), int(shape[1])
-        if self.aspect == "stretch" or abs(np.log((w / h) / (W / H))) <= 0.02:
-            return H, W
-        if w / h < W / H:
-            return H, max(8, int(round(H * w / h)))
-        return max(8, int(round(W * h / w))), W
+        from griha.data.resample import fit_size
+
+        return self.input_size if self.aspect == "stretch" else fit_size(shape, self.input_size)
 
     @classmethod
     def from_weights(
