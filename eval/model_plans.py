@@ -3,7 +3,8 @@
     python eval/model_plans.py [--roots data/generated/synth] [--splits test train]
         [--limit 8] [--bench data/generated/bench/320x240]
         [--variant default --variant "no-ceiling-rescue:ceiling_rescue=false"]
-        [--poses capture] [--depth model] [--floor-y capture] [--out results/model_plans]
+        [--poses capture] [--layout model] [--depth model] [--floor-y capture]
+        [--out results/model_plans]
 
 The benchmark's 5 floors per preset are few for comparing back-end choices with a learned
 layout: a single room whose photos see almost no floor moves a preset's mean by several points.
