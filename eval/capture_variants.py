@@ -17,7 +17,6 @@ per variant and input to ``<out>.md``.
 from __future__ import annotations
 
 import argparse
-import csv
 import sys
 import tempfile
 import time
@@ -35,7 +34,7 @@ def main(argv: list[str] | None = None) -> int:
     from griha.io.variants import VARIANTS, write_variant
     from griha.metrics.plan import score_plan
     from griha.pipeline import make_plan
-    from griha.runrecord import git_commit
+    from griha.runrecord import git_commit, write_rows_csv
     from griha.synth.provenance import describe
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -81,10 +80,7 @@ def main(argv: list[str] | None = None) -> int:
                              "aspect_mape": s.aspect_mape, "missing_rooms": len(s.missing),
                              "turned_photos": len(res.turns)})
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    with open(args.out.with_suffix(".csv"), "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_rows_csv(args.out.with_suffix(".csv"), rows)
     variants = ["as_stored", *args.variants]
     which = "".join(f"{k} weights {v} and the " for k, v in (model_weights or {}).items())
     lines = [

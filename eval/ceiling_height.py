@@ -25,7 +25,6 @@ share of rooms more than 10 cm off).
 from __future__ import annotations
 
 import argparse
-import csv
 import sys
 import time
 import warnings
@@ -45,7 +44,7 @@ def main(argv: list[str] | None = None) -> int:
     from griha.data.layout import find_captures
     from griha.io import read_capture
     from griha.pipeline import PlanOptions, make_plan
-    from griha.runrecord import git_commit
+    from griha.runrecord import git_commit, write_rows_csv
     from griha.synth.capture import with_true_poses
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -87,10 +86,7 @@ def main(argv: list[str] | None = None) -> int:
         print("eval/ceiling_height.py: no room had a ceiling height", file=sys.stderr)
         return 2
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    with open(args.out.with_suffix(".csv"), "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_rows_csv(args.out.with_suffix(".csv"), rows)
     lines = [
         "# Ceiling height per room from learned layouts vs true layouts and poses",
         "",

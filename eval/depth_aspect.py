@@ -16,7 +16,6 @@ row per folder, preset, aspect and scale) and ``<out>.md``.
 from __future__ import annotations
 
 import argparse
-import csv
 import sys
 import time
 from pathlib import Path
@@ -30,7 +29,7 @@ def main(argv: list[str] | None = None) -> int:
     from griha.io import read_capture
     from griha.metrics.depth import depth_metrics, mean_metrics
     from griha.models.depth_infer import DepthPredictor
-    from griha.runrecord import git_commit
+    from griha.runrecord import git_commit, write_rows_csv
     from griha.synth.provenance import describe
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -71,10 +70,7 @@ def main(argv: list[str] | None = None) -> int:
                 rows.append({"bench": str(bench), "size": size, "preset": preset,
                              "aspect": aspect, "scale": "median" if med else "raw", **m})
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    with open(args.out.with_suffix(".csv"), "w", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    write_rows_csv(args.out.with_suffix(".csv"), rows)
     lines = [
         "# The depth network on photos of another aspect ratio",
         "",

@@ -13,7 +13,6 @@ over image width. A network that ignores the focal length predicts photos with a
 from __future__ import annotations
 
 import argparse
-import csv
 import sys
 import time
 import warnings
@@ -30,7 +29,7 @@ def main(argv: list[str] | None = None) -> int:
     from griha.data.layout import find_captures
     from griha.io import read_capture
     from griha.models.depth_infer import DepthPredictor
-    from griha.runrecord import git_commit
+    from griha.runrecord import git_commit, write_rows_csv
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--weights", type=Path, default=None, help="default data/weights/depth.pt")
@@ -65,10 +64,7 @@ def main(argv: list[str] | None = None) -> int:
                              "fx_over_width": fw,
                              "scale": float(np.median(pred[ok] / gt[ok]))})
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    with open(args.out.with_suffix(".csv"), "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_rows_csv(args.out.with_suffix(".csv"), rows)
     lines = ["# Depth network: raw scale per device profile", "",
              f"Command: `python eval/depth_scale.py {' '.join(argv or sys.argv[1:])}`  ",
              f"Commit: `{git_commit()}`; weights `{args.weights or 'data/weights/depth.pt'}`; "

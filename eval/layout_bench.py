@@ -11,7 +11,6 @@ process (``ru_maxrss``) and the network's parameter count. Writes ``<out>.csv`` 
 from __future__ import annotations
 
 import argparse
-import csv
 import platform
 import resource
 import sys
@@ -24,7 +23,7 @@ import torch
 
 def main() -> int:
     from griha.models.layout_infer import LayoutPredictor
-    from griha.runrecord import git_commit
+    from griha.runrecord import git_commit, write_rows_csv
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--weights", type=Path, default=None)
@@ -54,10 +53,7 @@ def main() -> int:
         })  # fmt: skip
         print(rows[-1], flush=True)
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    with open(args.out.with_suffix(".csv"), "w", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    write_rows_csv(args.out.with_suffix(".csv"), rows)
     lines = [
         "# Layout inference benchmark (CPU)", "",
         f"Command: `python eval/layout_bench.py {' '.join(sys.argv[1:])}`  ",

@@ -12,7 +12,6 @@ model run uses the bundled weights data/weights/layout.pt (the pipeline's defaul
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import subprocess
 import sys
@@ -24,7 +23,7 @@ import numpy as np
 
 def main() -> int:
     from griha.data.layout import find_captures
-    from griha.runrecord import git_commit
+    from griha.runrecord import git_commit, write_rows_csv
     from griha.synth.provenance import describe
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -54,10 +53,7 @@ def main() -> int:
                                  "aspect_mape": score["aspect_mape"]})  # fmt: skip
                     print(rows[-1], flush=True)
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    with open(args.out.with_suffix(".csv"), "w", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    write_rows_csv(args.out.with_suffix(".csv"), rows)
     lines = [
         f"# Plan error with the layout network vs oracle layouts (`{args.roots}`, {args.split})",
         "", f"Command: `python eval/layout_plan_check.py {' '.join(sys.argv[1:])}`  ",

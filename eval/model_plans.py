@@ -31,7 +31,6 @@ from __future__ import annotations
 
 import argparse
 import ast
-import csv
 import sys
 import time
 import warnings
@@ -115,7 +114,7 @@ def main(argv: list[str] | None = None) -> int:
     from griha.io import read_capture
     from griha.metrics.plan import score_plan
     from griha.pipeline import PlanOptions, make_plan, stage1_key
-    from griha.runrecord import git_commit
+    from griha.runrecord import git_commit, write_rows_csv
     from griha.synth.capture import with_true_poses
     from griha.synth.provenance import describe
 
@@ -190,10 +189,7 @@ def main(argv: list[str] | None = None) -> int:
                              "height_abs_cm": 100 * float(np.mean(np.abs(herr)))
                              if herr else np.nan})
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    with open(args.out.with_suffix(".csv"), "w", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    write_rows_csv(args.out.with_suffix(".csv"), rows)
     lines = [
         "# Plan error with the layout network, pooled synthetic captures",
         "",

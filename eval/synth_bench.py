@@ -23,7 +23,6 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
 import argparse  # noqa: E402
-import csv  # noqa: E402
 import platform  # noqa: E402
 import resource  # noqa: E402
 import tempfile  # noqa: E402
@@ -32,7 +31,7 @@ from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
 
-from griha.runrecord import git_commit  # noqa: E402
+from griha.runrecord import git_commit, write_rows_csv  # noqa: E402
 from griha.synth import SynthOptions, synthesize_capture  # noqa: E402
 from griha.synth.presets import PRESETS  # noqa: E402
 from griha.synth.preview import write_contact_sheet  # noqa: E402
@@ -92,10 +91,7 @@ def main(argv: list[str] | None = None) -> int:
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     commit = git_commit(REPO)
     stem = args.out / f"synth_bench_{args.tag}"
-    with open(stem.with_suffix(".csv"), "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_rows_csv(stem.with_suffix(".csv"), rows)
     lines = [
         f"# Synthetic renderer benchmark ({args.tag})",
         "",

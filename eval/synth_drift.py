@@ -11,14 +11,13 @@ position error. Writes ``results/synth_drift_<tag>.csv`` and ``.md``.
 from __future__ import annotations
 
 import argparse
-import csv
 from pathlib import Path
 
 import numpy as np
 
 from griha.geometry.camera import quat_to_matrix
 from griha.io import read_capture
-from griha.runrecord import git_commit
+from griha.runrecord import git_commit, write_rows_csv
 from griha.synth.capture import read_true_poses
 
 REPO = Path(__file__).resolve().parents[1]
@@ -60,10 +59,7 @@ def main(argv: list[str] | None = None) -> int:
         raise SystemExit(f"no captures with synth.json under {args.root}/*/{args.split}")
     args.out.mkdir(parents=True, exist_ok=True)
     stem = args.out / f"synth_drift_{args.tag}"
-    with open(stem.with_suffix(".csv"), "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        w.writerows(rows)
+    write_rows_csv(stem.with_suffix(".csv"), rows)
     lines = [f"# Pose drift of synthetic captures ({args.tag})", "",
              f"- command: `python eval/synth_drift.py --root {args.root} --split {args.split} "
              f"--tag {args.tag}`", f"- commit: {git_commit(REPO)}",

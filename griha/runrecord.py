@@ -10,7 +10,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-__all__ = ["git_commit", "write_run_record"]
+__all__ = ["git_commit", "write_rows_csv", "write_run_record"]
 
 
 def git_commit(repo_dir: str | Path | None = None) -> str:
@@ -70,3 +70,22 @@ def write_run_record(
     path = out / "run.json"
     path.write_text(json.dumps(record, indent=1, default=str) + "\n")
     return path
+
+
+def write_rows_csv(path: str | Path, rows: list[dict]) -> Path:
+    """Write ``rows`` (dicts with the keys of the first) as a CSV file with a header.
+
+    Raises:
+        ValueError: no rows (an evaluation that scored nothing).
+    """
+    import csv
+
+    if not rows:
+        raise ValueError(f"{path}: no rows to write")
+    path = Path(path)
+    with open(path, "w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    return path
+

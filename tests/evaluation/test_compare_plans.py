@@ -71,3 +71,17 @@ def test_compare_pairs_by_capture_and_names_bad_files(tmp_path):
     _write(bad, [_row("labs", "a", "n/a")])
     with pytest.raises(SystemExit, match=r"bad.csv, line 2: area_mape 'n/a' is not a number"):
         cp.main([str(bad), str(cand), "--out", str(tmp_path / "w")])
+
+
+def test_write_rows_csv_round_trips_and_refuses_nothing(tmp_path):
+    import csv
+
+    from griha.runrecord import write_rows_csv
+
+    rows = [{"preset": "labs", "area_mape": 1.5}, {"preset": "offices", "area_mape": 2.0}]
+    path = write_rows_csv(tmp_path / "r.csv", rows)
+    with open(path, newline="") as fh:
+        assert list(csv.DictReader(fh)) == [{"preset": "labs", "area_mape": "1.5"},
+                                             {"preset": "offices", "area_mape": "2.0"}]
+    with pytest.raises(ValueError, match="r2.csv: no rows"):
+        write_rows_csv(tmp_path / "r2.csv", [])
