@@ -75,8 +75,11 @@ def main(argv: list[str] | None = None) -> int:
         "it; the depth is resized back), output Z depth in metres, normalisation "
         f"`{blob['normalisation']}`"
         + (f"; learned for one focal length, fx / width = {blob['focal_norm']}: each photo's "
-           "depth is multiplied by its own fx / width over that (`DepthPredictor.predict`'s "
-           "`focal`)." if blob.get("focal_norm") is not None else "."),
+           "depth is multiplied by its own vertical focal length in input pixels over that "
+           "one's (`DepthPredictor.predict`'s `focal`; at 4:3 its own fx / width over "
+           f"{blob['focal_norm']}; a photo of another aspect ratio is stretched to the input, "
+           "and its vertical focal length sets the depth scale)."
+           if blob.get("focal_norm") is not None else "."),
         f"- Training command: `python {' '.join(record.get('argv', []))}`",
         f"- Task `{blob['meta'].get('task')}`, seed {blob['meta'].get('seed')}, commit "
         f"`{record.get('commit')}`, torch {record.get('torch')}, finished "
