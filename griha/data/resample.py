@@ -16,8 +16,12 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["RESIZES", "check_resize", "fit_size", "nearest_indices", "resize_map",
+__all__ = ["ASPECTS", "RESIZES", "check_resize", "fit_size", "nearest_indices", "resize_map",
            "resize_nearest"]
+
+#: How a predictor feeds a photo of another aspect ratio than its input: ``"stretch"``
+#: (resized to the input size) or ``"fit"`` (:func:`fit_size`, at its own aspect ratio).
+ASPECTS = ("stretch", "fit")
 
 #: How a training target map is brought to the network's size: ``"centre"``
 #: (:func:`resize_nearest`) or ``"opencv"`` (OpenCV's ``INTER_NEAREST``, the first pixel of each

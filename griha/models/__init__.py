@@ -12,9 +12,10 @@ raises :class:`ModelUnavailableError` when no weights file is found.
 
 from __future__ import annotations
 
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 
-__all__ = ["ModelUnavailableError", "WEIGHTS_DIR", "default_weights"]
+__all__ = ["ModelUnavailableError", "WEIGHTS_DIR", "batches_by_size", "default_weights"]
 
 #: Where the bundled weights live (a source checkout; ``pip install -e .`` keeps it reachable).
 WEIGHTS_DIR = Path(__file__).resolve().parents[2] / "data" / "weights"
@@ -37,3 +38,22 @@ def default_weights(name: str) -> Path:
             f"or pass a weights file explicitly)"
         )
     return path
+
+
+def batches_by_size(sizes: Sequence[tuple[int, int]],
+                    batch_size: int) -> Iterator[tuple[tuple[int, int], list[int]]]:
+    """Photo indices batched by network input size: ``(size, indices)`` per forward pass.
+
+    Sizes come in the order they first appear, each one's photos in their own order, at most
+    ``batch_size`` a batch (a predictor fed photos of several aspect ratios at their own).
+
+    >>> list(batches_by_size([(2, 3), (3, 2), (2, 3), (2, 3)], 2))
+    [((2, 3), [0, 2]), ((2, 3), [3]), ((3, 2), [1])]
+    """
+    groups: dict[tuple[int, int], list[int]] = {}
+    for i, size in enumerate(sizes):
+        groups.setdefault(tuple(size), []).append(i)
+    for size, members in groups.items():
+        for start in range(0, len(members), batch_size):
+            yield size, members[start:start + batch_size]
+

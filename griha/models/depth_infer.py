@@ -22,7 +22,8 @@ import numpy as np
 import torch
 from numpy.typing import NDArray
 
-from griha.models import ModelUnavailableError, default_weights
+from griha.data.resample import ASPECTS, fit_size
+from griha.models import ModelUnavailableError, batches_by_size, default_weights
 
 __all__ = ["WEIGHTS_FORMAT", "WEIGHTS_NAME", "DepthPredictor", "export_weights"]
 
@@ -115,8 +116,8 @@ class DepthPredictor:
         flip_tta: bool = False,
         aspect: str = "stretch",
     ) -> None:
-        if aspect not in ("stretch", "fit"):
-            raise ValueError(f"aspect must be 'stretch' or 'fit', got {aspect!r}")
+        if aspect not in ASPECTS:
+            raise ValueError(f"aspect must be one of {ASPECTS}, got {aspect!r}")
         self.aspect = aspect
         self.flip_tta = bool(flip_tta)
         self.focal_norm = focal_norm
@@ -167,8 +168,6 @@ class DepthPredictor:
         ``image_size``, or with ``aspect="fit"`` the photo's aspect ratio inside it (within
         2 % of its aspect ratio: ``image_size``).
         """
-        from griha.data.resample import fit_size
-
         if self.aspect == "stretch":
             return self.image_size
         h, w = fit_size(shape, self.image_size[::-1])
@@ -192,36 +191,32 @@ class DepthPredictor:
         if focal is not None and len(focal) != len(images):
             raise ValueError(f"focal: expected {len(images)} values (one per photo), got "
                              f"{len(focal)}")
-        groups: dict[tuple[int, int], list[int]] = {}  # photos batched by input size
+        images = [np.asarray(img) for img in images]
         for i, img in enumerate(images):
-            img = np.asarray(img)
             if img.ndim != 3 or img.shape[2] != 3 or img.dtype != np.uint8:
                 raise ValueError(
                     f"images[{i}]: expected an (H, W, 3) uint8 RGB array, got "
                     f"{img.dtype} {img.shape}"
                 )
-            groups.setdefault(self.input_size_for(img.shape), []).append(i)
         out: list[NDArray[np.float32] | None] = [None] * len(images)
-        for (w, h), members in groups.items():
-            for start in range(0, len(members), self.batch_size):
-                idx = members[start:start + self.batch_size]
-                chunk = np.stack([cv2.resize(np.asarray(images[i]), (w, h),
-                                             interpolation=cv2.INTER_AREA) for i in idx])
-                x = torch.from_numpy(chunk).to(self.device).permute(0, 3, 1, 2).float() / 255.0
-                y = self.net(x)
-                if self.flip_tta:
-                    y = 0.5 * (y + torch.flip(self.net(torch.flip(x, dims=[3])), dims=[3]))
-                y = torch.nn.functional.interpolate(y, size=(h, w), mode="bilinear",
-                                                    align_corners=False)
-                depth = self.norm.to_metres(y)[:, 0].float().cpu().numpy()
-                for i, d in zip(idx, depth, strict=True):
-                    src = images[i]
-                    if self.focal_norm is not None and focal is not None:
-                        # the photo's vertical focal length in input pixels over the training
-                        # one (square pixels: fy / H = (fx / W) * W / H)
-                        fy_in = focal[i] * src.shape[1] / src.shape[0] * h
-                        d = d * np.float32(fy_in / (self.focal_norm * self.image_size[0]))
-                    size = (src.shape[1], src.shape[0])
-                    out[i] = cv2.resize(d, size, interpolation=cv2.INTER_LINEAR).astype(
-                        np.float32)
+        sizes = [self.input_size_for(img.shape) for img in images]
+        for (w, h), idx in batches_by_size(sizes, self.batch_size):
+            chunk = np.stack([cv2.resize(images[i], (w, h), interpolation=cv2.INTER_AREA)
+                              for i in idx])
+            x = torch.from_numpy(chunk).to(self.device).permute(0, 3, 1, 2).float() / 255.0
+            y = self.net(x)
+            if self.flip_tta:
+                y = 0.5 * (y + torch.flip(self.net(torch.flip(x, dims=[3])), dims=[3]))
+            y = torch.nn.functional.interpolate(y, size=(h, w), mode="bilinear",
+                                                align_corners=False)
+            depth = self.norm.to_metres(y)[:, 0].float().cpu().numpy()
+            for i, d in zip(idx, depth, strict=True):
+                src = images[i]
+                if self.focal_norm is not None and focal is not None:
+                    # the photo's vertical focal length in input pixels over the training one
+                    # (square pixels: fy / H = (fx / W) * W / H)
+                    fy_in = focal[i] * src.shape[1] / src.shape[0] * h
+                    d = d * np.float32(fy_in / (self.focal_norm * self.image_size[0]))
+                out[i] = cv2.resize(d, (src.shape[1], src.shape[0]),
+                                    interpolation=cv2.INTER_LINEAR).astype(np.float32)
         return out  # type: ignore[return-value]

@@ -13,13 +13,11 @@ import numpy as np
 import torch
 from numpy.typing import NDArray
 
-from griha.models import ModelUnavailableError, default_weights
+from griha.data.resample import ASPECTS, fit_size
+from griha.models import ModelUnavailableError, batches_by_size, default_weights
 from griha.models.layout_post import FittedLayout, fit_layout, select_layout
 
-__all__ = ["ASPECTS", "LayoutPredictor", "LayoutPrediction"]
-
-#: how a photo of another aspect ratio than the network input is fed (LayoutPredictor.aspect)
-ASPECTS = ("stretch", "fit")
+__all__ = ["LayoutPredictor", "LayoutPrediction"]
 
 
 @dataclass
@@ -139,8 +137,6 @@ class LayoutPredictor:
         ``input_size``. ``"fit"``: the photo's aspect ratio inside the input's box, the
         full height for a narrower photo, the full width for a wider one (at least 8 px).
         """
-        from griha.data.resample import fit_size
-
         return self.input_size if self.aspect == "stretch" else fit_size(shape, self.input_size)
 
     @classmethod
@@ -205,16 +201,12 @@ class LayoutPredictor:
                 raise ValueError(f"images[{i}]: expected (H, W, 3) uint8 RGB, got {shape}")
         depths = self._depths(images, depths)
         out: list[LayoutPrediction | None] = [None] * len(images)
-        groups: dict[tuple[int, int], list[int]] = {}  # photos batched by input size
-        for i, im in enumerate(images):
-            groups.setdefault(self.input_size_for(im.shape), []).append(i)
-        for size, members in groups.items():
-            for start in range(0, len(members), self.batch_size):
-                idx = members[start:start + self.batch_size]
-                preds = self._predict_batch([images[i] for i in idx], size,
-                                            [None if depths is None else depths[i] for i in idx])
-                for i, p in zip(idx, preds, strict=True):
-                    out[i] = p
+        sizes = [self.input_size_for(im.shape) for im in images]
+        for size, idx in batches_by_size(sizes, self.batch_size):
+            preds = self._predict_batch([images[i] for i in idx], size,
+                                        [None if depths is None else depths[i] for i in idx])
+            for i, p in zip(idx, preds, strict=True):
+                out[i] = p
         return out  # type: ignore[return-value]
 
     def _predict_batch(self, chunk: list[NDArray[np.uint8]], size: tuple[int, int],
