@@ -261,6 +261,11 @@ class PlanOptions:
             ``"consensus"`` for model layouts, ``"points"`` for oracle layouts (on the
             benchmark's labs floors with true layouts: 2.06 % area MAPE with points, 2.31 %
             with consensus).
+        wall_vote: with ``wall_support="consensus"`` and learned layouts, what a photo's
+            agreement with a candidate wall counts: ``"photos"``, one each; ``"support"``,
+            how firmly the layout network's wall-floor map supports the photo's fitted
+            wall-floor line (:func:`griha.models.layout_post.floor_line_support`: a foot
+            the network smeared out behind furniture votes little).
         ceiling_rescue: floor-plane with ``resplit_walls``: where a photo's wall-ceiling
             boundary puts the wall more than ``ceiling_tolerance`` farther than its wall-floor
             boundary does (furniture hides the wall's foot), the floor point is moved out to
@@ -704,6 +709,7 @@ class PlanOptions:
     resplit_walls: bool | None = None
     manhattan: Literal["boundary", "lines"] | None = None
     wall_support: Literal["points", "consensus"] | None = None
+    wall_vote: Literal["photos", "support"] = "photos"
     ceiling_rescue: bool | None = None
     ceiling_tolerance: float = 0.05
     ceiling_pull_in: float | None = None
@@ -849,6 +855,10 @@ class Inputs:
         depth_heights: per photo with depth, the camera's height above the floor that the
             depth of its layout's floor pixels shows (metres; None: too few), where the floor
             is estimated from depth or ``PlanOptions.floor_depth_sigma`` asks for it.
+        layout_support: per photo with a learned layout, how firmly the layout network's
+            wall-floor map supports the fitted wall-floor line, in [0, 1] (NaN: no such
+            line; :func:`griha.models.layout_post.floor_line_support`); empty for the
+            capture's own layouts.
     """
 
     layouts: dict[str, NDArray[np.uint8]]
@@ -865,6 +875,18 @@ class Inputs:
     derived: dict[tuple[str, str], tuple[NDArray[np.uint8], Any]] = field(
         default_factory=dict, repr=False)
     depth_heights: dict[str, float | None] = field(default_factory=dict)
+    layout_support: dict[str, float] = field(default_factory=dict)
+
+
+def _wall_votes(inputs: Inputs, options: PlanOptions) -> dict[str, float] | None:
+    """Each photo's vote in the choice of a room's walls (``PlanOptions.wall_vote``).
+
+    None (one each), or per photo with a learned layout its wall-floor line's support; a
+    photo without such a line votes 1 (its walls come from elsewhere, the ceiling).
+    """
+    if options.wall_vote == "photos" or not inputs.layout_support:
+        return None
+    return {fid: (float(v) if np.isfinite(v) else 1.0) for fid, v in inputs.layout_support.items()}
 
 
 def _from_layout(inputs: Inputs, fid: str, what: str, fn: Callable[[NDArray[np.uint8]], Any]):
@@ -1254,6 +1276,7 @@ def load_inputs(
             notes.append(f"{', '.join(ids)}: frames name the same image file {name}")
     t0 = time.perf_counter()
     layouts: dict[str, NDArray[np.uint8]] = {}
+    layout_support: dict[str, float] = {}
     if layout == "oracle":
         for f in layout_frames:
             if f.kind == "door" and f.layout is None:
@@ -1276,11 +1299,14 @@ def load_inputs(
                    if depth == "oracle" and f.depth is not None}
             net = network_depths([f for f in layout_frames if f.id not in own])
             layout_depths = [own[f.id] if f.id in own else net[f.id] for f in layout_frames]
-        preds = (predictor.predict(image_batch(layout_frames)) if layout_depths is None
-                 else predictor.predict(image_batch(layout_frames), layout_depths))
-        for f, p in zip(layout_frames, preds, strict=True):
-            lab = np.asarray(p, dtype=np.uint8)
+        from griha.models.layout_post import floor_line_support
+
+        full = predictor.predict_full(image_batch(layout_frames), layout_depths)
+        for f, p in zip(layout_frames, full, strict=True):
+            lab = np.asarray(p.labels, dtype=np.uint8)
             layouts[f.id] = np.zeros_like(lab) if f.id in blank else lab  # blank: all unknown
+            if f.id not in blank:
+                layout_support[f.id] = floor_line_support(p.boundary, p.layout.label_map())
     seconds["layout"] = time.perf_counter() - t0
 
     floor_y, floor_src = capture.floor_y, "capture"
@@ -1360,7 +1386,8 @@ def load_inputs(
         room_floor = {r: room_floor.get(r, floor_y) for r in capture.rooms}
     return Inputs(layouts, depths, boxes, floor_y, floor_src,
                   {"layout": layout, "depth": depth if depths else "unused", "doors": doors},
-                  seconds, room_floor, images, warnings=notes, depth_heights=depth_heights)
+                  seconds, room_floor, images, warnings=notes, depth_heights=depth_heights,
+                  layout_support=layout_support)
 
 
 def _camera_heights(capture: Capture, layouts, depths,
@@ -2014,7 +2041,7 @@ def _guard_refined_rooms(capture: Capture, before: list[RoomReport], after: list
 def solve_rooms(
     capture: Capture, obs: dict[str, FrameObservation], method: Method, options: PlanOptions,
     *, calibrate_floor: bool | None = None, theta: float | None = None,
-    floor_prior: float | None = None,
+    floor_prior: float | None = None, wall_votes: dict[str, float] | None = None,
 ) -> tuple[list[RoomReport], float, list[str]]:
     """Stage 3: room polygons, then the global steps.
 
@@ -2031,6 +2058,8 @@ def solve_rooms(
             ``floor_y``; ``options.estimated_floor_std`` for a floor from model depth).
         theta: the building's Manhattan angle (radians) when known beforehand (see
             :func:`line_manhattan_angle`); None: from the observations.
+        wall_votes: each photo's vote in the choice of walls (frame id -> weight; see
+            ``PlanOptions.wall_vote``); None: one each.
 
     Returns:
         ``(reports, theta, warnings)``: per-room reports in capture order, the Manhattan angle
@@ -2058,6 +2087,7 @@ def solve_rooms(
                 ceiling_photo_sigma=options.ceiling_photo_sigma or 0.0,
                 path=path_lengths(capture) if options.floor_trend else None,
                 max_std=options.floor_max_std, support=options.wall_support,
+                frame_weights=wall_votes,
                 prior_rate=options.floor_rate_prior, range_power=options.floor_range_power,
                 **({"prior_tilt": 0.007, "prior_shift": 0.015} if options.floor_tilt else {}),
                 **({"prior_offset": floor_prior, "prior_room": floor_prior / 2,
@@ -2091,6 +2121,7 @@ def solve_rooms(
                          rotation_2d(-o.yaw_correction) @ d)
                         for o in room_obs for d in o.corner_rays] if options.corner_rays else []
                 fit_args = dict(fixed_directions=options.local, support=options.wall_support,
+                                frame_weights=wall_votes,
                                 corner_adjust=bool(options.corner_adjust),
                                 ray_sd=options.corner_ray_sd, wall_sd=options.corner_wall_sd,
                                 photo_offset=options.wall_photo_offset,
@@ -2336,8 +2367,10 @@ def make_plan(
         prior = None
     with threadpool_limits(1):  # threads cost far more than they save on a few hundred points
         obs = observe_frames(capture, stage2_inputs, method, opts, theta=theta0)
+    votes = _wall_votes(stage2_inputs, opts)
     reports, theta, warnings = solve_rooms(
-        capture, obs, method, opts, theta=theta0, calibrate_floor=calibrate, floor_prior=prior)
+        capture, obs, method, opts, theta=theta0, calibrate_floor=calibrate, floor_prior=prior,
+        wall_votes=votes)
     if opts.ceiling_refine and opts.ceiling_rescue and calibrate and method == "floorplane":
         # Later passes: the calibrated camera heights measure the ceiling height afresh,
         # every column that shows the wall-ceiling boundary takes its wall from it (a learned
@@ -2355,7 +2388,7 @@ def make_plan(
                                      floor_offsets=offsets, ceiling_walls=True)
             reports, theta, warnings = solve_rooms(
                 capture, obs, method, opts, theta=theta0, calibrate_floor=True,
-                floor_prior=prior)
+                floor_prior=prior, wall_votes=votes)
             for fid, o in obs.items():
                 o.floor_offset += offsets.get(fid, 0.0)
         for r in reports:  # the reports give the total offset of all passes

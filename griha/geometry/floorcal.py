@@ -204,7 +204,8 @@ def correct_photo_errors(
 
 def _rows(segments: list[WallSegment], scaled: list[WallSegment], heights: dict[str, float],
           theta: float, bins: int = 1, support: str = "points",
-          cache: dict | None = None, range_power: float = 0.0) -> list[tuple]:
+          cache: dict | None = None, range_power: float = 0.0,
+          frame_weights: dict[str, float] | None = None) -> list[tuple]:
     """Rows ``(wall, frame, o, a, weight, j_yaw, j_tilt_1, j_tilt_2)`` at delta 0.
 
     One row per bin of each photo's segment on each wall seen by two photos or more (``bins``
@@ -215,7 +216,7 @@ def _rows(segments: list[WallSegment], scaled: list[WallSegment], heights: dict[
     ``range_power``: each photo's rows also weigh ``(1 + a^2)^(-p/2)`` (a boundary pixel's
     footprint across the wall grows as ``h (1 + a^2)``); 0: not at all.
     """
-    fit = fit_room_rectangle(scaled, theta, support=support)
+    fit = fit_room_rectangle(scaled, theta, support=support, frame_weights=frame_weights)
     src = {(s.frame, s.label): s for s in segments}
     rows = []
     for w, wall in enumerate(fit.walls):
@@ -295,6 +296,7 @@ def calibrate_floors(
     row_cache: dict | None = None,
     start: dict[str, float] | None = None,
     range_power: float = 0.0,
+    frame_weights: dict[str, float] | None = None,
 ) -> tuple[dict[str, float], dict[str, FloorCalibration]]:
     """Estimate per-photo floor offsets from the photos' disagreement about their rooms' walls.
 
@@ -327,6 +329,8 @@ def calibrate_floors(
         support: how each side's wall is chosen among the segments when the walls are
             grouped (``fit_room_rectangle``'s ``support``): use the rule of the final room
             fit, ``"consensus"`` for learned layouts.
+        frame_weights: the photos' votes in that grouping (``fit_room_rectangle``'s
+            ``frame_weights``; None: one each).
         ceilings: per frame id ``(T, dT/dt_1, dT/dt_2)``: the ceiling's height above the
             floor that the photo measures with its height in ``heights`` (metres; see the
             module docstring) and its derivatives for the photo's tilt about two orthogonal
@@ -389,7 +393,8 @@ def calibrate_floors(
             try:
                 rr = _rows(segs, scale_segments(segs, heights, offsets), heights, theta,
                            bins=tilt_bins if prior_tilt > 0 else 1, support=support,
-                           cache=row_cache, range_power=range_power)
+                           cache=row_cache, range_power=range_power,
+                           frame_weights=frame_weights)
             except RoomFitError as exc:
                 failed[room] = f"floor calibration skipped: {exc}"
                 continue

@@ -161,15 +161,17 @@ def _robust_offset(values: NDArray[np.float64], weights: NDArray[np.float64]) ->
 
 def _consensus_group(
     segs: list[WallSegment], offs: NDArray[np.float64], centre: float, side: int, ax: int,
-    theta: float,
+    theta: float, frame_weights: dict[str, float] | None = None,
 ) -> list[int] | None:
     """Indices of the segments on one side of the room that most photos agree on.
 
     Every segment's offset is a candidate wall; a segment agrees with it when within
     ``0.15 + 0.03 r`` metres (``r``: the segment's distance from its camera, since a boundary
     pixel's footprint grows with distance). The candidate with the most distinct photos
-    agreeing wins, ties broken by the agreeing segments' points weighted by ``1 / (1 + r^2)``
-    (near segments are better measured). None when no segment lies on that side.
+    agreeing wins (with ``frame_weights``, the largest sum of the agreeing photos' weights,
+    1 for a photo not listed), ties broken by the agreeing segments' points weighted by
+    ``1 / (1 + r^2)`` (near segments are better measured). None when no segment lies on that
+    side.
     """
     idx = [k for k in range(len(segs)) if (offs[k] - centre) * side > 0]
     if not idx:
@@ -181,10 +183,13 @@ def _consensus_group(
     w = np.array([len(segs[k].points) for k in idx]) / (1.0 + r**2)
     o = offs[idx]
     frames = [segs[k].frame for k in idx]
-    best, best_key = None, (-1, -1.0)
+    best, best_key = None, (-1.0, -1.0)
     for c in o:
         inl = np.abs(o - c) <= tol
-        key = (len({f for f, i in zip(frames, inl, strict=True) if i}), float(w[inl].sum()))
+        agree = {f for f, i in zip(frames, inl, strict=True) if i}
+        votes = (float(len(agree)) if frame_weights is None
+                 else float(sum(frame_weights.get(f, 1.0) for f in agree)))
+        key = (votes, float(w[inl].sum()))
         if key > best_key:
             best, best_key = inl, key
     assert best is not None
@@ -209,6 +214,7 @@ def fit_room_rectangle(
     cameras: ArrayLike | None = None,
     camera_margin: float = 0.3,
     outer_gap: float | None = None,
+    frame_weights: dict[str, float] | None = None,
 ) -> RoomFit:
     """Fit a rectangular room to all of its photos' wall segments together.
 
@@ -270,6 +276,9 @@ def fit_room_rectangle(
             its runs that lie within this distance inside it (one wall foot seen in pieces,
             whose farthest piece is the farthest by noise), while runs farther in (the foot
             of furniture) are still passed over. None: the outer run alone.
+        frame_weights: with ``support="consensus"``, each photo's vote (frame id -> weight;
+            1 for a photo not listed; None: every photo votes 1), such as how firmly the
+            layout network's maps support the photo's wall-floor line.
 
     Returns:
         The :class:`RoomFit`.
@@ -331,7 +340,8 @@ def fit_room_rectangle(
                 groups.append([int(k)])
         for side in (-1, 1):
             if support == "consensus":
-                g = _consensus_group(segs, offs, centre[1 - ax], side, ax, theta)
+                g = _consensus_group(segs, offs, centre[1 - ax], side, ax, theta,
+                                     frame_weights)
                 if g is None:
                     continue
             else:

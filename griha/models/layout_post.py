@@ -49,6 +49,7 @@ __all__ = [
     "corner_peaks",
     "fit_layout",
     "fit_score",
+    "floor_line_support",
     "select_layout",
     "surfaces_from_maps",
 ]
@@ -392,6 +393,52 @@ def fit_score(layout: FittedLayout, boundary: NDArray, sigma: float = 1.0) -> fl
     inter = float((b * r).sum())
     union = float(b.sum() + r.sum()) - inter
     return inter / union if union > 0 else 0.0
+
+
+def floor_line_support(boundary: NDArray, labels: NDArray, window: int = 3) -> float:
+    """How firmly the wall-floor map supports a fitted layout's wall-floor line, in [0, 1].
+
+    In each column where the layout has a wall pixel right above a floor pixel, the
+    wall-floor probability at the line (the largest within one row of it) times the share of
+    the column's probability mass within ``window`` rows of it; the mean over those columns.
+    A sharp, strong ridge on the line gives values near 1; a faint line, or a broad smear
+    that the line only passes through (a foot the network could not place, typically behind
+    furniture), gives values near 0.
+
+    Args:
+        boundary: (3, H, W) boundary probabilities (wall-wall, wall-floor, wall-ceiling).
+        labels: (H, W) contract label map of the fitted layout at the maps' size (0 unknown,
+            1 floor, 2 ceiling, 3.. walls).
+        window: rows either side of the line counted as on it.
+
+    Returns:
+        The support, or NaN when no column has a wall-floor line.
+
+    >>> b = np.zeros((3, 6, 2)); b[1, 2] = 0.8
+    >>> lab = np.array([[3, 3], [3, 3], [3, 3], [1, 1], [1, 1], [1, 1]])
+    >>> round(floor_line_support(b, lab), 3)
+    0.8
+    """
+    b = np.asarray(boundary, np.float64)
+    lab = np.asarray(labels)
+    if b.ndim != 3 or b.shape[0] != 3 or b.shape[1:] != lab.shape:
+        raise ValueError(f"boundary {b.shape} and labels {lab.shape}: expected (3, H, W) "
+                         "and (H, W)")
+    wf = b[1]
+    edge = (lab[:-1] >= 3) & (lab[1:] == 1)  # (H-1, W): wall at row r, floor at r + 1
+    cols = np.nonzero(edge.any(0))[0]
+    if not len(cols):
+        return float("nan")
+    rows = edge[:, cols].argmax(0)  # the first such transition from the top
+    h = wf.shape[0]
+    vals = []
+    for r, c in zip(rows, cols, strict=True):
+        col = wf[:, c]
+        peak = col[max(0, r - 1):min(h, r + 3)].max()  # the edge lies between rows r, r + 1
+        near = col[max(0, r - window + 1):min(h, r + window + 1)].sum()
+        total = col.sum()
+        vals.append(peak * (near / total if total > 0 else 0.0))
+    return float(np.mean(vals))
 
 
 def select_layout(

@@ -268,3 +268,25 @@ def test_a_wall_with_the_rooms_own_cameras_outside_it_moves_out_beyond_them():
     full = fit_room_rectangle(_segments(), 0.0, cameras=cams)
     assert sorted(map(tuple, np.round(full.polygon, 9))) == [(0, 0), (0, 3), (4, 0), (4, 3)]
     assert not any("outside" in w for w in full.warnings)
+
+
+def test_frame_weights_let_a_firm_far_photo_outvote_a_smeared_near_one():
+    """The top wall (y = 3) seen by photo f1 and f2 of the square protocol; a near photo "n"
+    (0.8 m from the wall, 3 segments of 60 points) puts it 1.2 m in, at y = 1.8 (a desk's
+    feet), and f1, f2 see it only from 1.5 m. Without weights: two photos against one, the
+    wall stays. With f2 dropped, one photo each: the near photo's points (60 / (1 + 0.8^2)
+    each) beat f1's (40 / (1 + 1.5^2)) and the room comes out 1.8 m deep. With the layout's
+    support as votes (n 0.2, f1 0.6), f1 wins again."""
+    segs = [s for s in _segments() if not (s.frame == "f2" and s.points[:, 1].min() > 2.9)]
+    cam = np.array([2.0, 1.0])
+    for k in range(3):
+        segs.append(segment_from_points("n", 3 + k, _wall((0.5 + k, 1.8), (1.5 + k, 1.8), n=60),
+                                        cam))
+    fit = fit_room_rectangle(segs, 0.0, support="consensus")
+    assert fit.polygon[:, 1].max() == pytest.approx(1.8)
+    fit = fit_room_rectangle(segs, 0.0, support="consensus",
+                             frame_weights={"n": 0.2, "f1": 0.6})
+    assert fit.polygon[:, 1].max() == pytest.approx(3.0)
+    # a photo not listed votes 1: n at weight 1 against f1 at 0.6 wins again
+    fit = fit_room_rectangle(segs, 0.0, support="consensus", frame_weights={"f1": 0.6})
+    assert fit.polygon[:, 1].max() == pytest.approx(1.8)

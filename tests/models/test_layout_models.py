@@ -15,7 +15,13 @@ from griha.models import ModelUnavailableError
 from griha.models.layout_infer import LayoutPredictor
 from griha.models.layout_lines import manhattan_line_maps
 from griha.models.layout_module import export_layout_weights
-from griha.models.layout_post import corner_peaks, fit_layout, fit_score, select_layout
+from griha.models.layout_post import (
+    corner_peaks,
+    fit_layout,
+    fit_score,
+    floor_line_support,
+    select_layout,
+)
 from griha.models.losses.layout import (
     LayoutLoss,
     column_boundary_loss,
@@ -320,3 +326,24 @@ def test_depth_input_network_starts_as_the_rgb_one_and_takes_depth_maps(tmp_path
         pred.predict_full([img, img], depths=[near])
     # without depth maps it runs the (bundled) depth network itself
     assert pred.predict([img])[0].shape == (48, 64)
+
+
+def test_floor_line_support_hand_worked():
+    """A 10-row, 4-column map with the fitted wall-floor edge between rows 4 and 5 (wall above,
+    floor below) in columns 0-2; column 3 is all wall (no line) and is not counted.
+
+    Column 0: a sharp ridge of 0.9 on row 4 and nothing else: 0.9 * 1 = 0.9.
+    Column 1: 0.5 on row 4 and 0.5 on row 9 (outside the 3-row window, rows 2-7): the peak
+    0.5 times the share 0.5 / 1.0 = 0.25.
+    Column 2: a smear of 0.2 on every row: the peak 0.2 times the share 6 * 0.2 / 2.0 = 0.12.
+    Mean (0.9 + 0.25 + 0.12) / 3."""
+    b = np.zeros((3, 10, 4))
+    b[1, 4, 0] = 0.9
+    b[1, 4, 1] = b[1, 9, 1] = 0.5
+    b[1, :, 2] = 0.2
+    lab = np.full((10, 4), 3)
+    lab[5:, :3] = 1
+    assert floor_line_support(b, lab) == pytest.approx((0.9 + 0.25 + 0.12) / 3)
+    assert np.isnan(floor_line_support(b, np.full((10, 4), 3)))  # no wall-floor line
+    with pytest.raises(ValueError, match="boundary"):
+        floor_line_support(b[:2], lab)
