@@ -265,7 +265,12 @@ class PlanOptions:
             agreement with a candidate wall counts: ``"photos"``, one each; ``"support"``,
             how firmly the layout network's wall-floor map supports the photo's fitted
             wall-floor line (:func:`griha.models.layout_post.floor_line_support`: a foot
-            the network smeared out behind furniture votes little).
+            the network smeared out behind furniture votes little). Nothing changes with the
+            capture's own layouts (no support: one each). Chosen on the selection and
+            held-out sets (20 and 30 floors per preset): area MAPE, paired, support -
+            photos, -1.03 +- 0.61 / +0.10 +- 0.31 / -0.23 +- 1.93 and -0.93 +- 0.55 / -0.02
+            +- 0.23 / -0.05 +- 0.50 points (classrooms / offices / labs); a vote per
+            segment (its points' mean support) was worse in labs.
         ceiling_rescue: floor-plane with ``resplit_walls``: where a photo's wall-ceiling
             boundary puts the wall more than ``ceiling_tolerance`` farther than its wall-floor
             boundary does (furniture hides the wall's foot), the floor point is moved out to
@@ -709,7 +714,7 @@ class PlanOptions:
     resplit_walls: bool | None = None
     manhattan: Literal["boundary", "lines"] | None = None
     wall_support: Literal["points", "consensus"] | None = None
-    wall_vote: Literal["photos", "support"] = "photos"
+    wall_vote: Literal["photos", "support"] = "support"
     ceiling_rescue: bool | None = None
     ceiling_tolerance: float = 0.05
     ceiling_pull_in: float | None = None
@@ -1301,11 +1306,17 @@ def load_inputs(
             layout_depths = [own[f.id] if f.id in own else net[f.id] for f in layout_frames]
         from griha.models.layout_post import floor_line_support
 
-        full = predictor.predict_full(image_batch(layout_frames), layout_depths)
-        for f, p in zip(layout_frames, full, strict=True):
-            lab = np.asarray(p.labels, dtype=np.uint8)
+        args = (image_batch(layout_frames),) + (() if layout_depths is None
+                                                else (layout_depths,))
+        # a predictor that gives label maps only (predict) gives no support
+        full = (predictor.predict_full(*args) if hasattr(predictor, "predict_full")
+                else [None] * len(layout_frames))
+        labels = ([p.labels for p in full] if hasattr(predictor, "predict_full")
+                  else predictor.predict(*args))
+        for f, p, lab in zip(layout_frames, full, labels, strict=True):
+            lab = np.asarray(lab, dtype=np.uint8)
             layouts[f.id] = np.zeros_like(lab) if f.id in blank else lab  # blank: all unknown
-            if f.id not in blank:
+            if p is not None and f.id not in blank:
                 layout_support[f.id] = floor_line_support(p.boundary, p.layout.label_map())
     seconds["layout"] = time.perf_counter() - t0
 

@@ -335,6 +335,56 @@ def test_a_depth_input_layout_network_gets_the_depth_networks_maps_once(square, 
     assert [c[:2] for c in calls] == [("layout", n)] and calls[0][2] == pytest.approx(means)
 
 
+def test_layout_support_is_each_photos_wall_floor_ridge_and_votes_in_the_wall_choice(
+        square, monkeypatch):
+    """A predictor with maps (``predict_full``) gives each photo's support: a sharp ridge of
+    0.9 on the fitted wall-floor line gives 0.9, a smear of 0.2 over every row of the map
+    (30 rows; the line mid-map, its 6-row window holding a fifth of it) 0.2 * 6 / 30 = 0.04.
+    Those
+    are the photos' votes with ``wall_vote="support"`` (the default), none with
+    ``"photos"``; a photo without a wall-floor line votes 1. The square room (true
+    layouts) is solved."""
+    import types
+
+    import griha.pipeline as pipeline
+
+    capture = read_capture(square)
+    smeared = capture.frames[1].id
+
+    def prediction(f):
+        lab = capture.load_layout(f)
+        h, w = 30, 40
+        small = lab[(np.arange(h) * lab.shape[0] // h)[:, None], np.arange(w) * lab.shape[1] // w]
+        b = np.zeros((3, h, w))
+        if f.id == smeared:  # its fitted line between rows 14 and 15, a smear around it
+            small = np.where(np.arange(h)[:, None] < 15, 3, 1).repeat(w, 1)
+            b[1] = 0.2
+        else:
+            edge = (small[:-1] >= 3) & (small[1:] == 1)
+            for c in np.nonzero(edge.any(0))[0]:
+                b[1, edge[:, c].argmax(), c] = 0.9
+        return types.SimpleNamespace(labels=lab, boundary=b,
+                                     layout=types.SimpleNamespace(label_map=lambda: small))
+
+    class Layouts:
+        def predict_full(self, images):
+            return [prediction(f) for f in capture.frames]
+
+    monkeypatch.setattr(pipeline, "_predictor", lambda kind, path=None: Layouts())
+    inputs = pipeline.load_inputs(capture, layout="model", doors="none")
+    sup = inputs.layout_support
+    assert sup[smeared] == pytest.approx(0.04)
+    lined = [fid for fid, v in sup.items() if np.isfinite(v)]
+    assert len(lined) == len(capture.frames) - 1  # the door photo shows no wall foot
+    assert all(sup[fid] == pytest.approx(0.9) for fid in lined if fid != smeared)
+    votes = pipeline._wall_votes(inputs, PlanOptions())
+    assert votes == pytest.approx({fid: sup[fid] if fid in lined else 1.0 for fid in sup})
+    assert pipeline._wall_votes(inputs, PlanOptions(wall_vote="photos")) is None
+    result = make_plan(capture, layout="model", doors="none")
+    assert result.inputs.layout_support == pytest.approx(sup, nan_ok=True)
+    assert result.plan.room("room").area == pytest.approx(12.0, rel=0.01)
+
+
 def test_manhattan_angle_from_straight_edges_on_the_bundled_sample():
     """Edges read as horizontal world lines give the building's axes without any layout."""
     from pathlib import Path

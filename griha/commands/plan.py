@@ -68,6 +68,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--wall-support", choices=["points", "consensus"], default=None,
                    help="floorplane: a side's wall is the group with most points or the offset "
                         "most photos agree on (default: consensus for model layouts)")
+    g.add_argument("--wall-vote", choices=["photos", "support"], default="support",
+                   help="floorplane, consensus: a photo agreeing with a candidate wall counts "
+                        "one, or how firmly the layout network's maps support its wall-floor "
+                        "line (default: support; no effect with true layouts)")
     g.add_argument("--ceiling-rescue", action=argparse.BooleanOptionalAction, default=None,
                    help="floorplane: move wall-floor boundary hidden by furniture out to the "
                         "wall the wall-ceiling boundary shows (default: on for model layouts)")
@@ -181,6 +185,9 @@ def build_report(result, capture, ground_truth=None) -> dict[str, Any]:
         "seconds": result.seconds,
         "ms_per_room": result.ms_per_room,
     }
+    if result.inputs.layout_support:  # how firmly the layout network placed each wall foot
+        rep["layout_support"] = {fid: (float(v) if np.isfinite(v) else None)
+                                 for fid, v in result.inputs.layout_support.items()}
     if ground_truth is not None:
         score = score_plan(result.plan, ground_truth)
         rep["score"] = score.to_dict()
@@ -326,6 +333,7 @@ def _options(args: argparse.Namespace):
     return PlanOptions(local=args.local, global_=args.global_, boundary=args.boundary,
                        shared_walls=args.shared_walls, floor=args.floor,
                        manhattan=args.manhattan, wall_support=args.wall_support,
+                       wall_vote=args.wall_vote,
                        ceiling_rescue=args.ceiling_rescue, ceiling_refine=args.ceiling_refine,
                        ceiling_depth_check=args.ceiling_depth_check, upright=args.upright,
                        notches=args.notches, notch_corners=args.corner_notches,
