@@ -889,6 +889,8 @@ def _wall_votes(inputs: Inputs, options: PlanOptions) -> dict[str, float] | None
     None (one each), or per photo with a learned layout its wall-floor line's support; a
     photo without such a line votes 1 (its walls come from elsewhere, the ceiling).
     """
+    if options.wall_vote not in ("photos", "support"):
+        raise ValueError(f"wall_vote: expected 'photos' or 'support', got {options.wall_vote!r}")
     if options.wall_vote == "photos" or not inputs.layout_support:
         return None
     return {fid: (float(v) if np.isfinite(v) else 1.0) for fid, v in inputs.layout_support.items()}

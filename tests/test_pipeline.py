@@ -380,6 +380,8 @@ def test_layout_support_is_each_photos_wall_floor_ridge_and_votes_in_the_wall_ch
     votes = pipeline._wall_votes(inputs, PlanOptions())
     assert votes == pytest.approx({fid: sup[fid] if fid in lined else 1.0 for fid in sup})
     assert pipeline._wall_votes(inputs, PlanOptions(wall_vote="photos")) is None
+    with pytest.raises(ValueError, match="wall_vote: expected 'photos' or 'support'"):
+        pipeline._wall_votes(inputs, PlanOptions(wall_vote="both"))
     result = make_plan(capture, layout="model", doors="none")
     assert result.inputs.layout_support == pytest.approx(sup, nan_ok=True)
     assert result.plan.room("room").area == pytest.approx(12.0, rel=0.01)
