@@ -1310,11 +1310,11 @@ def load_inputs(
 
         args = (image_batch(layout_frames),) + (() if layout_depths is None
                                                 else (layout_depths,))
-        # a predictor that gives label maps only (predict) gives no support
-        full = (predictor.predict_full(*args) if hasattr(predictor, "predict_full")
-                else [None] * len(layout_frames))
-        labels = ([p.labels for p in full] if hasattr(predictor, "predict_full")
-                  else predictor.predict(*args))
+        if hasattr(predictor, "predict_full"):
+            full = predictor.predict_full(*args)
+            labels = [p.labels for p in full]
+        else:  # a predictor that gives label maps only gives no support
+            full, labels = [None] * len(layout_frames), predictor.predict(*args)
         for f, p, lab in zip(layout_frames, full, labels, strict=True):
             lab = np.asarray(lab, dtype=np.uint8)
             layouts[f.id] = np.zeros_like(lab) if f.id in blank else lab  # blank: all unknown
