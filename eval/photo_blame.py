@@ -53,6 +53,31 @@ def replan(capture, learned, layouts: dict, truth_areas: dict[str, float], optio
                                  options=options, inputs=inputs), truth_areas)
 
 
+def write_gallery(path: Path, items: list[tuple], width: int = 320) -> Path:
+    """A PNG of photos, two a row, each ``(image RGB, true labels, learned labels, caption)``
+    with the true layout's lines in red and the learned one's in green."""
+    import cv2
+
+    from griha.render.figure import layout_edges
+
+    tiles = []
+    for image, true, learned, caption in items:
+        img = layout_edges(layout_edges(image, true, (230, 40, 40)), learned, (40, 220, 40))
+        h = int(round(img.shape[0] * width / img.shape[1]))
+        img = cv2.resize(img, (width, h), interpolation=cv2.INTER_AREA)
+        bar = np.full((18, width, 3), 255, np.uint8)
+        cv2.putText(bar, caption[:60], (3, 13), cv2.FONT_HERSHEY_SIMPLEX, 0.33, (0, 0, 0), 1,
+                    cv2.LINE_AA)
+        tiles.append(np.concatenate([bar, img], 0))
+    if len(tiles) % 2:
+        tiles.append(np.full_like(tiles[-1], 255))
+    h = max(t.shape[0] for t in tiles)
+    tiles = [np.pad(t, ((0, h - t.shape[0]), (0, 0), (0, 0)), constant_values=255) for t in tiles]
+    sheet = np.concatenate([np.concatenate(tiles[i:i + 2], 1) for i in range(0, len(tiles), 2)])
+    cv2.imwrite(str(path), sheet[..., ::-1])
+    return path
+
+
 def main(argv: list[str] | None = None) -> int:
     from tqdm import tqdm
 
@@ -70,11 +95,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--limit", type=int, default=30, help="captures per preset")
     ap.add_argument("--min-error", type=float, default=5.0,
                     help="rooms with a larger absolute area error (%%) are examined")
+    ap.add_argument("--gallery", type=int, default=8,
+                    help="photos in <out>.png: those whose true layout helps their room most, "
+                         "each with its true (red) and learned (green) layout lines; 0: none")
     ap.add_argument("--out", type=Path, default=Path("results/photo_blame"))
     args = ap.parse_args(argv)
     t0 = time.time()
     options = PlanOptions()
     rows: list[dict] = []
+    pictures: dict[tuple[str, str], tuple] = {}  # (capture, photo) -> (image, true, learned)
     folders: list[Path] = []
     summary: dict[str, dict] = {}
     for preset in args.presets:
@@ -122,6 +151,10 @@ def main(argv: list[str] | None = None) -> int:
                                      "support": sup})
                         if np.isfinite(e_fixed):
                             best = min(best, abs(e_fixed))
+                        if args.gallery:
+                            pictures[(str(cap_dir), f.id)] = (
+                                capture.load_image(f), true.inputs.layouts[f.id],
+                                learned.inputs.layouts[f.id])
                     if best < 0.5 * abs(err):
                         single += 1
                         single_err += abs(err)
@@ -158,6 +191,14 @@ def main(argv: list[str] | None = None) -> int:
         lines.append(f"| {Path(r['capture']).name} | {r['room']} | {r['photo']} | {r['kind']} "
                      f"| {r['room_error']:+.1f} | {r['fixed_error']:+.1f} | "
                      f"{r['alone_error']:+.1f} | {r['support']:.2f} |")
+    if args.gallery:
+        shown = worst[:args.gallery]
+        write_gallery(args.out.with_suffix(".png"), [
+            (*pictures[(r["capture"], r["photo"])],
+             f"{Path(r['capture']).name} {r['room']} {r['photo']}: {r['room_error']:+.0f} % -> "
+             f"{r['fixed_error']:+.0f} %, support {r['support']:.2f}") for r in shown])
+        lines += ["", f"`{args.out.with_suffix('.png').name}`: the first {len(shown)} of these "
+                  "photos, true layout lines red, the network's green."]
     args.out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
     return 0

@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from griha.io import Plan
 
-__all__ = ["Camera", "draw_plan", "write_plan_images", "write_boundary_overlay"]
+__all__ = ["Camera", "draw_plan", "layout_edges", "write_plan_images", "write_boundary_overlay"]
 
 #: A camera to draw: (plan position (2,), unit view direction (2,), frame id, kind).
 Camera = tuple[NDArray[np.float64], NDArray[np.float64], str, str]
@@ -179,3 +179,25 @@ def write_boundary_overlay(
                 cv2.FONT_HERSHEY_SIMPLEX, 0.45, (0, 0, 0), 1, cv2.LINE_AA)
     cv2.imwrite(str(path), img)
     return Path(path)
+
+
+def layout_edges(image: NDArray[np.uint8], labels: NDArray, colour: tuple[int, int, int],
+                 ) -> NDArray[np.uint8]:
+    """A copy of ``image`` (H, W, 3) with the borders between a label map's regions drawn.
+
+    ``labels``: (H, W) contract label map (any integer labels); a pixel is on a border when
+    its right or lower neighbour has another label. ``colour``: in the image's channel order.
+
+    >>> img = np.zeros((2, 3, 3), np.uint8)
+    >>> layout_edges(img, np.array([[1, 1, 3], [1, 1, 3]]), (0, 255, 0))[:, :, 1].tolist()
+    [[0, 255, 0], [0, 255, 0]]
+    """
+    lab = np.asarray(labels)
+    if lab.shape != image.shape[:2]:
+        raise ValueError(f"labels {lab.shape} and image {image.shape[:2]} differ in size")
+    edge = np.zeros(lab.shape, bool)
+    edge[:, :-1] |= lab[:, :-1] != lab[:, 1:]
+    edge[:-1] |= lab[:-1] != lab[1:]
+    out = image.copy()
+    out[edge] = colour
+    return out

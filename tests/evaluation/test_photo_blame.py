@@ -29,6 +29,25 @@ def test_room_errors_are_signed_percent_of_the_true_area():
     assert errs == pytest.approx({"a": 100 / 3, "b": -10.0})
 
 
+def test_gallery_has_two_photos_a_row_with_both_layouts_drawn(tmp_path):
+    """Three 32 x 24 photos at 320 px wide (240 high, an 18 px caption bar): two rows of two
+    tiles (the fourth blank), 2 x 258 by 640; the true layout's border red, the learned
+    one's green (drawn last, so it wins where both lie)."""
+    import cv2
+
+    pb = _module()
+    img = np.full((24, 32, 3), 128, np.uint8)
+    true = np.where(np.arange(32)[None, :] < 16, 3, 4).repeat(24, 0)
+    learned = np.where(np.arange(32)[None, :] < 20, 3, 4).repeat(24, 0)
+    path = pb.write_gallery(tmp_path / "g.png", [(img, true, learned, "a")] * 3)
+    sheet = cv2.imread(str(path))[..., ::-1]
+    assert sheet.shape == (516, 640, 3)
+    row = sheet[18 + 120]  # the first tile's middle row, columns scaled by 10
+    assert row[155][0] > 150 and row[155][1] < 100  # the true border (column 15) red
+    assert row[195][1] > 150 and row[195][0] < 100  # the learned border (column 19) green
+    assert (sheet[258:, 320:] == 255).all()  # the blank fourth tile
+
+
 @pytest.mark.slow
 def test_sample_run_lists_each_photo_of_each_room_over_the_threshold(tmp_path):
     pb = _module()
@@ -48,3 +67,4 @@ def test_sample_run_lists_each_photo_of_each_room_over_the_threshold(tmp_path):
             f.id for f in cap.frames_of(room))
     text = out.with_suffix(".md").read_text()
     assert f"| offices | 1 | {len(cap.rooms)} | {len(rooms)} |" in text
+    assert out.with_suffix(".png").is_file()
