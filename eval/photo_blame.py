@@ -66,7 +66,7 @@ def write_gallery(path: Path, items: list[tuple], width: int = 320) -> Path:
         h = int(round(img.shape[0] * width / img.shape[1]))
         img = cv2.resize(img, (width, h), interpolation=cv2.INTER_AREA)
         bar = np.full((18, width, 3), 255, np.uint8)
-        cv2.putText(bar, caption[:60], (3, 13), cv2.FONT_HERSHEY_SIMPLEX, 0.33, (0, 0, 0), 1,
+        cv2.putText(bar, caption[:64], (3, 13), cv2.FONT_HERSHEY_SIMPLEX, 0.36, (0, 0, 0), 1,
                     cv2.LINE_AA)
         tiles.append(np.concatenate([bar, img], 0))
     if len(tiles) % 2:
@@ -195,8 +195,9 @@ def main(argv: list[str] | None = None) -> int:
         shown = worst[:args.gallery]
         write_gallery(args.out.with_suffix(".png"), [
             (*pictures[(r["capture"], r["photo"])],
-             f"{Path(r['capture']).name} {r['room']} {r['photo']}: {r['room_error']:+.0f} % -> "
-             f"{r['fixed_error']:+.0f} %, support {r['support']:.2f}") for r in shown])
+             f"{Path(r['capture']).name.replace('_seeded_noise_default', '')} {r['room']} "
+             f"{r['photo']}: {r['room_error']:+.0f} -> {r['fixed_error']:+.0f} %, support "
+             f"{r['support']:.2f}") for r in shown])
         lines += ["", f"`{args.out.with_suffix('.png').name}`: the first {len(shown)} of these "
                   "photos, true layout lines red, the network's green."]
     args.out.with_suffix(".md").write_text("\n".join(lines) + "\n")
