@@ -38,17 +38,19 @@ def room_errors(result, truth_areas: dict[str, float]) -> dict[str, float]:
             for r in result.rooms if r.polygon is not None and r.id in truth_areas}
 
 
-def replan(capture, learned, layouts: dict, truth_areas: dict[str, float], options):
-    """:func:`room_errors` of ``capture`` planned from ``learned``'s inputs with ``layouts``.
+def replan(capture, learned, given: dict, truth_areas: dict[str, float], options):
+    """:func:`room_errors` of ``capture`` planned from ``learned``'s inputs, the photos in
+    ``given`` (frame id -> label map) with those layouts instead of the network's.
 
-    A photo given another layout than the network's has no network support (votes 1, as the
-    capture's own layouts do).
+    A photo given another layout has no network support (votes 1, as the capture's own
+    layouts do).
     """
     from griha.pipeline import make_plan
 
-    support = {fid: (v if layouts.get(fid) is learned.inputs.layouts[fid] else np.nan)
+    support = {fid: (np.nan if fid in given else v)
                for fid, v in learned.inputs.layout_support.items()}
-    inputs = replace(learned.inputs, layouts=layouts, derived={}, layout_support=support)
+    inputs = replace(learned.inputs, layouts={**learned.inputs.layouts, **given}, derived={},
+                     layout_support=support)
     return room_errors(make_plan(capture, layout="model", depth="model", doors="none",
                                  options=options, inputs=inputs), truth_areas)
 
@@ -82,8 +84,9 @@ def main(argv: list[str] | None = None) -> int:
     from tqdm import tqdm
 
     from griha.io import read_capture
+    from griha.io.upright import upright_capture
     from griha.metrics.plan import polygon_area
-    from griha.pipeline import PlanOptions, make_plan
+    from griha.pipeline import PlanOptions, load_inputs, make_plan
     from griha.runrecord import git_commit, write_rows_csv
     from griha.synth.provenance import describe
 
@@ -103,7 +106,8 @@ def main(argv: list[str] | None = None) -> int:
     t0 = time.time()
     options = PlanOptions()
     rows: list[dict] = []
-    pictures: dict[tuple[str, str], tuple] = {}  # (capture, photo) -> (image, true, learned)
+    # (capture, photo) -> (upright capture, true, learned label map), for the gallery
+    pictures: dict[tuple[str, str], tuple] = {}
     folders: list[Path] = []
     summary: dict[str, dict] = {}
     for preset in args.presets:
@@ -124,8 +128,10 @@ def main(argv: list[str] | None = None) -> int:
                 warnings.simplefilter("ignore")
                 learned = make_plan(capture, layout="model", depth="model", doors="none",
                                     options=options)
-                true = make_plan(capture, layout="oracle", depth="oracle", doors="none",
-                                 options=options)
+                # the true layouts of the photos as make_plan turns them upright
+                upright = upright_capture(capture) if options.upright else capture
+                true = load_inputs(upright, layout="oracle", doors="none",
+                                   options=options).layouts
                 base = room_errors(learned, areas)
                 total_err += sum(abs(e) for e in base.values())
                 n_rooms += len(base)
@@ -136,12 +142,10 @@ def main(argv: list[str] | None = None) -> int:
                     bad += 1
                     best = abs(err)
                     for f in capture.frames_of(room):
-                        if f.id not in true.inputs.layouts or f.id not in learned.inputs.layouts:
+                        if f.id not in true or f.id not in learned.inputs.layouts:
                             continue
-                        fixed = dict(learned.inputs.layouts)
-                        fixed[f.id] = true.inputs.layouts[f.id]
-                        alone = {**learned.inputs.layouts, **true.inputs.layouts,
-                                 f.id: learned.inputs.layouts[f.id]}
+                        fixed = {f.id: true[f.id]}
+                        alone = {fid: lab for fid, lab in true.items() if fid != f.id}
                         e_fixed = replan(capture, learned, fixed, areas, options).get(room, np.nan)
                         e_alone = replan(capture, learned, alone, areas, options).get(room, np.nan)
                         sup = learned.inputs.layout_support.get(f.id, np.nan)
@@ -153,8 +157,7 @@ def main(argv: list[str] | None = None) -> int:
                             best = min(best, abs(e_fixed))
                         if args.gallery:
                             pictures[(str(cap_dir), f.id)] = (
-                                capture.load_image(f), true.inputs.layouts[f.id],
-                                learned.inputs.layouts[f.id])
+                                upright, true[f.id], learned.inputs.layouts[f.id])
                     if best < 0.5 * abs(err):
                         single += 1
                         single_err += abs(err)
@@ -193,11 +196,14 @@ def main(argv: list[str] | None = None) -> int:
                      f"{r['alone_error']:+.1f} | {r['support']:.2f} |")
     if args.gallery:
         shown = worst[:args.gallery]
-        write_gallery(args.out.with_suffix(".png"), [
-            (*pictures[(r["capture"], r["photo"])],
-             f"{Path(r['capture']).name.replace('_seeded_noise_default', '')} {r['room']} "
-             f"{r['photo']}: {r['room_error']:+.0f} -> {r['fixed_error']:+.0f} %, support "
-             f"{r['support']:.2f}") for r in shown])
+        items = []
+        for r in shown:  # only the photos shown are read
+            cap_up, true_lab, learned_lab = pictures[(r["capture"], r["photo"])]
+            name = Path(r["capture"]).name.replace("_seeded_noise_default", "")
+            items.append((cap_up.load_image(cap_up.frame(r["photo"])), true_lab, learned_lab,
+                          f"{name} {r['room']} {r['photo']}: {r['room_error']:+.0f} -> "
+                          f"{r['fixed_error']:+.0f} %, support {r['support']:.2f}"))
+        write_gallery(args.out.with_suffix(".png"), items)
         lines += ["", f"`{args.out.with_suffix('.png').name}`: the first {len(shown)} of these "
                   "photos, true layout lines red, the network's green."]
     args.out.with_suffix(".md").write_text("\n".join(lines) + "\n")

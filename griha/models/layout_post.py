@@ -431,14 +431,14 @@ def floor_line_support(boundary: NDArray, labels: NDArray, window: int = 3) -> f
         return float("nan")
     rows = edge[:, cols].argmax(0)  # the first such transition from the top
     h = wf.shape[0]
-    vals = []
-    for r, c in zip(rows, cols, strict=True):
-        col = wf[:, c]
-        peak = col[max(0, r - 1):min(h, r + 3)].max()  # the edge lies between rows r, r + 1
-        near = col[max(0, r - window + 1):min(h, r + window + 1)].sum()
-        total = col.sum()
-        vals.append(peak * (near / total if total > 0 else 0.0))
-    return float(np.mean(vals))
+    # the peak within one row of the edge, which lies between rows r and r + 1
+    peak = wf[np.clip(rows[None] + np.arange(-1, 3)[:, None], 0, h - 1), cols].max(0)
+    cum = np.concatenate([np.zeros((1, wf.shape[1])), np.cumsum(wf, 0)])[:, cols]
+    i = np.arange(len(cols))
+    near = (cum[np.minimum(h, rows + window + 1), i] - cum[np.maximum(0, rows - window + 1), i])
+    total = cum[h]
+    share = np.divide(near, total, out=np.zeros_like(near), where=total > 0)
+    return float(np.mean(peak * share))
 
 
 def select_layout(
