@@ -74,6 +74,7 @@ from griha.geometry.polygons import (
     points_inside,
     polygon_from_corners,
     regularise_polygon,
+    resize_at_shared_walls,
     snap_collinear,
 )
 from griha.geometry.projection import (
@@ -154,6 +155,26 @@ class PlanOptions:
         collinear_tolerance: metres; sides closer than this are snapped collinear.
         boundary_tolerance: metres; corners this close to the hull are aligned to it.
         shared_wall_max_gap: metres; facing walls farther apart are not a shared wall.
+        shared_wall_resize: floor-plane with ``shared_walls``: metres, the scatter assumed of
+            a room's side when a shared wall comes out thinner than ``shared_wall_target``
+            or two rooms overlap (by up to ``shared_wall_overlap``): the rooms' sides move
+            as well as the rooms, each by its share of a least-squares solution with the
+            rooms' positions scattered by ``shared_wall_drift``
+            (:func:`griha.geometry.polygons.resize_at_shared_walls`), before the
+            translation-only step. 0: translations only (as before). None: 0.05 for learned
+            layouts (a photo that reads a desk's top edge as the wall's foot makes its room
+            too large on one side), 0 for true ones (whose sides are right to centimetres:
+            0.05 cost offices +0.15 +- 0.06 points on the held-out floors). Chosen on the
+            selection set (20 floors per preset; 0.05 / 0.1 / 0.2 with ``shared_wall_drift``
+            0.1: area MAPE, paired, -0.23 +- 0.11 / -0.33 +- 0.18 / -0.43 +- 0.29 classrooms,
+            -0.16 +- 0.14 / -0.11 +- 0.26 / -0.01 +- 0.31 offices, +0.01 +- 0.04 / +0.08 +-
+            0.11 / +0.21 +- 0.19 labs), held-out floors (30 per preset) with 0.05: -0.11 +-
+            0.07 / -0.19 +- 0.09 / -0.03 +- 0.04.
+        shared_wall_drift: metres, ``shared_wall_resize``'s prior scatter of a room's position.
+        shared_wall_target: metres, the wall thickness that ``shared_wall_resize`` pulls a
+            too-thin shared wall to (the synthetic world's partitions are 0.10-0.24 m).
+        shared_wall_overlap: metres, the deepest overlap of two rooms that
+            ``shared_wall_resize`` still takes for a shared wall.
         wall_thickness: metres, ``"median"`` (the median gap of all shared walls) or None
             (keep each wall's own thickness, only widen those under 5 cm).
         min_segment_points: boundary points a wall segment needs.
@@ -691,6 +712,10 @@ class PlanOptions:
     collinear_tolerance: float = 0.02
     boundary_tolerance: float = 0.1
     shared_wall_max_gap: float = 0.4
+    shared_wall_resize: float | None = None
+    shared_wall_drift: float = 0.1
+    shared_wall_target: float = 0.15
+    shared_wall_overlap: float = 0.8
     wall_thickness: float | str | None = None
     min_segment_points: int = 8
     door_score: float = 0.5
@@ -788,12 +813,17 @@ class PlanOptions:
             raise ValueError(f"PlanOptions.ceiling_height: expected metres > 0 or None, got {v!r}")
         for name, none_ok in (("floor_depth_sigma", True), ("floor_depth_bias", True),
                               ("sensor_depth_sigma", False),
-                              ("camera_margin", False), ("wall_outer_gap", True)):
+                              ("camera_margin", False), ("wall_outer_gap", True),
+                              ("shared_wall_resize", True), ("shared_wall_overlap", False)):
             v = getattr(self, name)
             if (v is not None or not none_ok) and not (
                     isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
                 raise ValueError(f"PlanOptions.{name}: expected metres >= 0"
                                  f"{' or None' if none_ok else ''}, got {v!r}")
+        for name in ("shared_wall_drift", "shared_wall_target"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
+                raise ValueError(f"PlanOptions.{name}: expected metres > 0, got {v!r}")
         v = self.ceiling_depth_tolerance
         if not (isinstance(v, (int, float)) and 0 < v < 1):
             raise ValueError("PlanOptions.ceiling_depth_tolerance: expected a number in (0, 1), "
@@ -805,6 +835,8 @@ class PlanOptions:
             boundary=(method == "paper") if self.boundary is None else self.boundary,
             shared_walls=(method == "floorplane") if self.shared_walls is None
             else self.shared_walls,
+            shared_wall_resize=(0.05 if layout == "model" else 0.0)
+            if self.shared_wall_resize is None else self.shared_wall_resize,
             manhattan=("lines" if method == "floorplane" and layout == "model" else "boundary")
             if self.manhattan is None else self.manhattan,
             wall_support=("consensus" if layout == "model" else "points")
@@ -2209,6 +2241,11 @@ def solve_rooms(
             polys = [regularise_polygon(p, theta) for p in polys]
         polys = snap_collinear(polys, theta, tolerance=options.collinear_tolerance)
     if polys and options.shared_walls:
+        if options.shared_wall_resize:
+            polys, _ = resize_at_shared_walls(
+                polys, theta, side_sigma=options.shared_wall_resize,
+                drift_sigma=options.shared_wall_drift, thickness=options.shared_wall_target,
+                max_overlap=options.shared_wall_overlap)
         polys, _ = make_shared_walls_consistent(
             polys, theta, max_gap=options.shared_wall_max_gap, thickness=options.wall_thickness
         )

@@ -870,3 +870,35 @@ def test_unknown_floor_is_one_for_the_storey(tmp_path, monkeypatch):
                 {"estimated_floor_start": float("nan")}):
         with pytest.raises(ValueError, match="PlanOptions.estimated_floor"):
             PlanOptions(**bad).resolved("floorplane", "model")
+
+
+def test_shared_wall_resize_defaults_by_layout_source_and_checks_its_values(lshape,
+                                                                          monkeypatch):
+    """Learned layouts move rooms' sides at too-thin shared walls (0.05 m prior), true ones
+    only move rooms; a bad value names its option."""
+    import griha.pipeline as pipeline
+
+    opts = PlanOptions()
+    assert opts.resolved("floorplane", layout="model").shared_wall_resize == 0.05
+    assert opts.resolved("floorplane", layout="oracle").shared_wall_resize == 0.0
+    assert PlanOptions(shared_wall_resize=0.2).resolved(
+        "floorplane", layout="oracle").shared_wall_resize == 0.2
+    with pytest.raises(ValueError, match="PlanOptions.shared_wall_resize: expected metres >= 0"):
+        PlanOptions(shared_wall_resize=-1.0).resolved("floorplane", layout="model")
+    with pytest.raises(ValueError, match="PlanOptions.shared_wall_drift: expected metres > 0"):
+        PlanOptions(shared_wall_drift=0.0).resolved("floorplane", layout="model")
+    # the room step hands the options to the geometry (and skips it at 0)
+    calls = []
+
+    def record(polys, theta, **kw):
+        calls.append(kw)
+        return polys, []
+
+    monkeypatch.setattr(pipeline, "resize_at_shared_walls", record)
+    capture = read_capture(lshape)
+    a = make_plan(capture)
+    assert calls == []
+    make_plan(capture, options=PlanOptions(shared_wall_resize=0.2, shared_wall_drift=0.3,
+                                           shared_wall_target=0.12, shared_wall_overlap=0.5),
+              inputs=a.inputs)
+    assert calls == [dict(side_sigma=0.2, drift_sigma=0.3, thickness=0.12, max_overlap=0.5)]

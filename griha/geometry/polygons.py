@@ -27,6 +27,7 @@ __all__ = [
     "points_inside",
     "align_to_boundary",
     "make_shared_walls_consistent",
+    "resize_at_shared_walls",
 ]
 
 
@@ -360,6 +361,109 @@ def make_shared_walls_consistent(
             break
     out = [from_manhattan(pm + shift[i], theta) for i, (pm, _) in enumerate(info)]
     return out, [(lo[0], up[0], g) for lo, up, g in pairs]
+
+
+def resize_at_shared_walls(
+    polygons: list[NDArray[np.float64]],
+    theta: float,
+    *,
+    side_sigma: float,
+    drift_sigma: float = 0.1,
+    thickness: float = 0.15,
+    thickness_sigma: float = 0.05,
+    max_overlap: float = 0.8,
+    min_overlap: float = 0.5,
+    min_keep: float = 0.5,
+) -> tuple[list[NDArray[np.float64]], list[tuple[int, int, float]]]:
+    """Close the shared walls that come out too thin by moving rooms' sides, not only rooms.
+
+    :func:`make_shared_walls_consistent` explains a shared wall that is too thin (or two
+    rooms that overlap) by pose drift and translates whole rooms. With learned layouts a room
+    is as often too large on one side: one photo read a desk's top edge as the wall's foot.
+    Here each room's correction along each building axis is a translation ``T`` (prior
+    standard deviation ``drift_sigma``) plus one offset per side, ``e_min`` and ``e_max``
+    (prior ``side_sigma``; rooms that are not rectangles take translations only), and every
+    facing pair of sides whose gap is under ``thickness`` (down to ``-max_overlap``: rooms
+    overlapping) is pulled to ``thickness`` within ``thickness_sigma``. The corrections are
+    the least-squares solution of these Gaussian terms (per axis, linear); gaps of at least
+    ``thickness`` are left alone, as partitions differ.
+
+    Args:
+        polygons: (N_i, 2) rectilinear room polygons in plan metres, counter-clockwise.
+        theta: the building's Manhattan angle, radians.
+        side_sigma: metres, the prior scatter of a room's side (the layouts' error);
+            0 gives translations only.
+        drift_sigma: metres, the prior scatter of a room's position (the poses' drift).
+        thickness: metres, the wall thickness that too-thin shared walls are pulled to.
+        thickness_sigma: metres, how closely.
+        max_overlap: metres, the deepest overlap of two facing sides still taken for one
+            shared wall.
+        min_overlap: metres two facing sides must share along the wall.
+        min_keep: no side offset shrinks a room below this share of its extent.
+
+    Returns:
+        ``(polygons, pairs)``: the corrected polygons and ``(room i, room j, gap before)`` of
+        each pair that was pulled (metres).
+
+    Two rooms overlapping by 0.15 m, their positions held (``drift_sigma`` tiny): each of
+    the two sides takes half of the 0.3 m that makes a 0.15 m wall, less what the wall's
+    own tolerance absorbs (1 / (2 + (0.05 / 0.1)^2) of it each):
+
+    >>> a = np.array([[0, 0], [4, 0], [4, 3], [0, 3]], float)
+    >>> b = np.array([[3.85, 0], [7, 0], [7, 3], [3.85, 3]], float)
+    >>> out, pairs = resize_at_shared_walls([a, b], 0.0, side_sigma=0.1, drift_sigma=1e-6)
+    >>> [float(round(p[:, 0].max() - p[:, 0].min(), 3)) for p in out], round(pairs[0][2], 3)
+    ([3.867, 3.017], -0.15)
+    """
+    info = []
+    for poly in polygons:
+        pm = to_manhattan(poly, theta)
+        info.append((pm, rectilinear_sides(pm)))
+    pairs = [(lo, up, gap) for lo, up, gap in
+             _facing_pairs(info, max(max_overlap, thickness), min_overlap)
+             if -max_overlap <= gap < thickness]
+    out = [pm.copy() for pm, _ in info]
+    n = len(polygons)
+    rect = [len(pm) == 4 and s is not None for pm, s in info]
+    for k in (0, 1):  # the plan coordinate across the walls
+        active = [(lo, up, gap) for lo, up, gap in pairs if 1 - lo[2] == k]
+        if not active:
+            continue
+        # unknowns per room: T, e_min, e_max; c_min = T + e_min, c_max = T + e_max
+        rows, rhs = [], []
+        for lo, up, gap in active:
+            r = np.zeros(3 * n)
+            r[3 * up[0]] += 1.0  # the upper room's lower side moves up: the gap grows
+            r[3 * lo[0]] -= 1.0
+            if rect[up[0]]:
+                r[3 * up[0] + 1] += 1.0
+            if rect[lo[0]]:
+                r[3 * lo[0] + 2] -= 1.0
+            rows.append(r / thickness_sigma)
+            rhs.append((thickness - gap) / thickness_sigma)
+        prior = np.zeros((3 * n, 3 * n))
+        for i in range(n):
+            prior[3 * i, 3 * i] = 1.0 / drift_sigma
+            s = side_sigma if rect[i] and side_sigma > 0 else 1e-9
+            prior[3 * i + 1, 3 * i + 1] = prior[3 * i + 2, 3 * i + 2] = 1.0 / s
+        a = np.vstack([np.array(rows), prior])
+        b = np.concatenate([rhs, np.zeros(3 * n)])
+        x = np.linalg.lstsq(a, b, rcond=None)[0].reshape(n, 3)
+        for i in range(n):
+            col = info[i][0][:, k]
+            lo_v, hi_v = col.min(), col.max()
+            e_min, e_max = (x[i, 1], x[i, 2]) if rect[i] else (0.0, 0.0)
+            extent = hi_v - lo_v
+            shrink = max(e_min - e_max, 0.0)  # a positive e_min and a negative e_max shrink
+            if shrink > (1.0 - min_keep) * extent:
+                scale = (1.0 - min_keep) * extent / shrink
+                e_min, e_max = e_min * scale, e_max * scale
+            new = col + x[i, 0]
+            new[np.isclose(col, lo_v)] += e_min
+            new[np.isclose(col, hi_v)] += e_max
+            out[i][:, k] = new
+    return ([from_manhattan(pm, theta) for pm in out],
+            [(lo[0], up[0], gap) for lo, up, gap in pairs])
 
 
 def ensure_ccw(polygon: ArrayLike) -> NDArray[np.float64]:

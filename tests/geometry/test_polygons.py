@@ -12,6 +12,7 @@ from griha.geometry.polygons import (
     polygon_from_corners,
     rectangle_from_three_corners,
     regularise_polygon,
+    resize_at_shared_walls,
     snap_collinear,
 )
 
@@ -94,3 +95,53 @@ def test_shared_walls_never_overlap():
     assert out[1][:, 0].min() - out[0][:, 0].max() == pytest.approx(0.05, abs=1e-4)
     assert out[2][:, 0].min() - out[1][:, 0].max() == pytest.approx(0.12, abs=1e-4)
     assert Polygon(out[0]).area == pytest.approx(12.0)
+
+
+def test_resize_at_shared_walls_hand_worked():
+    """Two rooms overlapping by 0.15 m, positions held: minimising
+    ((x_a + x_b - 0.30) / 0.05)^2 + (x_a / 0.1)^2 + (x_b / 0.1)^2 gives each side
+    x = 0.30 * 4 / (8 + 1) = 0.1333 m, so the wall comes out 0.30 - 2 x = 0.0333 m short of
+    0.15 m; the other sides stay."""
+    a = RECT.copy()
+    b = RECT + [3.85, 0.0]
+    out, pairs = resize_at_shared_walls([a, b], 0.0, side_sigma=0.1, drift_sigma=1e-9)
+    assert [(i, j) for i, j, _ in pairs] == [(0, 1)] and pairs[0][2] == pytest.approx(-0.15)
+    x = 0.30 * 4 / 9
+    assert out[0][:, 0].max() == pytest.approx(4.0 - x, abs=1e-6)
+    assert out[1][:, 0].min() == pytest.approx(3.85 + x, abs=1e-6)
+    assert out[0][:, 0].min() == pytest.approx(0.0, abs=1e-6)  # the far sides stay
+    assert out[1][:, 0].max() == pytest.approx(7.85, abs=1e-6)
+    np.testing.assert_allclose(out[0][:, 1], a[:, 1], atol=1e-9)  # nothing across y
+
+
+def test_resize_at_shared_walls_leaves_thick_walls_far_rooms_and_drift_alone():
+    a = RECT.copy()
+    thick = RECT + [4.2, 0.0]  # a 0.2 m partition: at least the target, kept
+    far = RECT + [0.0, 3.9]  # 0.9 m above a: deeper than max_overlap the other way
+    out, pairs = resize_at_shared_walls([a, thick, far], 0.0, side_sigma=0.1)
+    assert pairs == []
+    for before, after in zip([a, thick, far], out, strict=True):
+        np.testing.assert_allclose(after, before, atol=1e-12)
+    # side_sigma 0: a too-thin wall is closed by moving the rooms only (areas kept)
+    b = RECT + [3.9, 0.0]
+    out, _ = resize_at_shared_walls([a, b], 0.0, side_sigma=0.0, drift_sigma=0.1)
+    assert [Polygon(p).area for p in out] == pytest.approx([12.0, 12.0])
+    assert out[1][:, 0].min() - out[0][:, 0].max() == pytest.approx(0.25 * 4 / (4 + 0.5) - 0.1,
+                                                                    abs=1e-6)
+
+
+def test_resize_at_shared_walls_moves_l_rooms_whole_and_keeps_half_a_room():
+    l_room = np.array([[0, 0], [4, 0], [4, 2], [2, 2], [2, 3], [0, 3]], float)
+    b = RECT + [3.8, 0.0]  # overlaps the L's long right side by 0.2 m
+    out, pairs = resize_at_shared_walls([l_room, b], 0.0, side_sigma=0.1)
+    assert len(pairs) == 1
+    np.testing.assert_allclose(out[0] - out[0].mean(0), l_room - l_room.mean(0), atol=1e-9)
+    assert Polygon(out[1]).area < 12.0  # the rectangle's side moved
+    # an overlap of nearly a whole room cannot shrink a room below min_keep of its extent
+    # (the L moves whole, so the rectangle's side takes it all: 3.15 m of its 4 m)
+    c = RECT + [1.0, 0.0]
+    out, pairs = resize_at_shared_walls([l_room, c], 0.0, side_sigma=5.0, drift_sigma=1e-9,
+                                        max_overlap=4.0, min_keep=0.5)
+    assert pairs[0][2] == pytest.approx(-3.0)
+    assert out[1][:, 0].max() - out[1][:, 0].min() == pytest.approx(0.5 * 4.0)
+    np.testing.assert_allclose(out[0], l_room, atol=1e-6)
