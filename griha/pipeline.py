@@ -2242,10 +2242,19 @@ def solve_rooms(
         polys = snap_collinear(polys, theta, tolerance=options.collinear_tolerance)
     if polys and options.shared_walls:
         if options.shared_wall_resize:
+            from shapely.geometry import Polygon as ShpPolygon
+
+            before = [ShpPolygon(p).area for p in polys]
             polys, _ = resize_at_shared_walls(
                 polys, theta, side_sigma=options.shared_wall_resize,
                 drift_sigma=options.shared_wall_drift, thickness=options.shared_wall_target,
                 max_overlap=options.shared_wall_overlap)
+            for r, a0, p in zip(solved, before, polys, strict=True):
+                a1 = ShpPolygon(p).area
+                if abs(a1 - a0) > 0.01 * a0:
+                    r.warnings.append(
+                        f"room {r.id!r}: sides moved where a shared wall with a neighbour "
+                        f"came out too thin or the rooms overlapped: {a0:.2f} -> {a1:.2f} m²")
         polys, _ = make_shared_walls_consistent(
             polys, theta, max_gap=options.shared_wall_max_gap, thickness=options.wall_thickness
         )

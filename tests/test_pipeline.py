@@ -887,6 +887,13 @@ def test_shared_wall_resize_defaults_by_layout_source_and_checks_its_values(lsha
         PlanOptions(shared_wall_resize=-1.0).resolved("floorplane", layout="model")
     with pytest.raises(ValueError, match="PlanOptions.shared_wall_drift: expected metres > 0"):
         PlanOptions(shared_wall_drift=0.0).resolved("floorplane", layout="model")
+    # a room whose area the step changes says so: the fixture's 0.1 m partitions pulled to
+    # 0.6 m shrink rooms a and b by a few per cent
+    capture = read_capture(lshape)
+    wide = make_plan(capture, options=PlanOptions(shared_wall_resize=0.5, shared_wall_target=0.6))
+    moved = [r.id for r in wide.rooms if any("sides moved where a shared wall" in w
+                                             for w in r.warnings)]
+    assert "a" in moved and wide.plan.room("a").area < 12.0 * 0.98
     # the room step hands the options to the geometry (and skips it at 0)
     calls = []
 
@@ -895,7 +902,6 @@ def test_shared_wall_resize_defaults_by_layout_source_and_checks_its_values(lsha
         return polys, []
 
     monkeypatch.setattr(pipeline, "resize_at_shared_walls", record)
-    capture = read_capture(lshape)
     a = make_plan(capture)
     assert calls == []
     make_plan(capture, options=PlanOptions(shared_wall_resize=0.2, shared_wall_drift=0.3,
