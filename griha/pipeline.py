@@ -159,18 +159,26 @@ class PlanOptions:
             a room's side when a shared wall comes out thinner than ``shared_wall_target``
             or two rooms overlap (by up to ``shared_wall_overlap``): the rooms' sides move
             as well as the rooms, each by its share of a least-squares solution with the
-            rooms' positions scattered by ``shared_wall_drift``
-            (:func:`griha.geometry.polygons.resize_at_shared_walls`), before the
-            translation-only step. 0: translations only (as before). None: 0.05 for learned
-            layouts (a photo that reads a desk's top edge as the wall's foot makes its room
-            too large on one side), 0 for true ones (whose sides are right to centimetres:
-            0.05 cost offices +0.15 +- 0.06 points on the held-out floors). Chosen on the
-            selection set (20 floors per preset; 0.05 / 0.1 / 0.2 with ``shared_wall_drift``
-            0.1: area MAPE, paired, -0.23 +- 0.11 / -0.33 +- 0.18 / -0.43 +- 0.29 classrooms,
-            -0.16 +- 0.14 / -0.11 +- 0.26 / -0.01 +- 0.31 offices, +0.01 +- 0.04 / +0.08 +-
-            0.11 / +0.21 +- 0.19 labs), held-out floors (30 per preset) with 0.05: -0.11 +-
-            0.07 / -0.19 +- 0.09 / -0.03 +- 0.04.
+            rooms' positions scattered by ``shared_wall_drift`` and their scales by
+            ``shared_wall_scale`` (:func:`griha.geometry.polygons.resize_at_shared_walls`),
+            before the translation-only step. 0: translations only (as before). None: 0.03
+            for learned layouts (a photo that reads a desk's top edge as the wall's foot
+            makes its room too large on one side), 0 for true ones (whose sides are right to
+            centimetres: 0.05 cost offices +0.15 +- 0.06 points of area on the held-out
+            floors). Chosen on the selection set (20 floors per preset, ``shared_wall_drift``
+            0.1), paired against 0, points of area / aspect MAPE, classrooms / offices /
+            labs: 0.03 -0.11 / -0.09 / -0.00 and +0.06 / +0.08 / -0.00; 0.05 -0.23 / -0.16 /
+            +0.01 and +0.15 / +0.20 / +0.04; 0.1 -0.33 / -0.11 / +0.08 (larger values trade
+            aspect for area, the split between two rooms' sides hurts the one that was
+            right); held-out floors (30 per preset) with 0.03: -0.05 / -0.10 / -0.01 and
+            +0.00 / +0.00 / -0.00, with 0.05 -0.11 / -0.19 / -0.03 and +0.03 / +0.10 / +0.01
+            (``results/compare_shared_resize_*.md``).
         shared_wall_drift: metres, ``shared_wall_resize``'s prior scatter of a room's position.
+        shared_wall_scale: ``shared_wall_resize``'s prior scatter of a room's scale about its
+            centre (a fraction; a camera height off by 3 cm in 1.5 m scales a room by 2 %).
+            0: no scale term (the default): on the selection set 0.02 (with 0.05 for the
+            sides) changed area MAPE by -0.50 +- 0.51 / +0.06 +- 0.30 / +0.44 +- 0.30 points
+            against the sides alone's -0.23 / -0.16 / +0.01.
         shared_wall_target: metres, the wall thickness that ``shared_wall_resize`` pulls a
             too-thin shared wall to (the synthetic world's partitions are 0.10-0.24 m).
         shared_wall_overlap: metres, the deepest overlap of two rooms that
@@ -714,6 +722,7 @@ class PlanOptions:
     shared_wall_max_gap: float = 0.4
     shared_wall_resize: float | None = None
     shared_wall_drift: float = 0.1
+    shared_wall_scale: float = 0.0
     shared_wall_target: float = 0.15
     shared_wall_overlap: float = 0.8
     wall_thickness: float | str | None = None
@@ -814,7 +823,8 @@ class PlanOptions:
         for name, none_ok in (("floor_depth_sigma", True), ("floor_depth_bias", True),
                               ("sensor_depth_sigma", False),
                               ("camera_margin", False), ("wall_outer_gap", True),
-                              ("shared_wall_resize", True), ("shared_wall_overlap", False)):
+                              ("shared_wall_resize", True), ("shared_wall_overlap", False),
+                              ("shared_wall_scale", False)):
             v = getattr(self, name)
             if (v is not None or not none_ok) and not (
                     isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
@@ -835,7 +845,7 @@ class PlanOptions:
             boundary=(method == "paper") if self.boundary is None else self.boundary,
             shared_walls=(method == "floorplane") if self.shared_walls is None
             else self.shared_walls,
-            shared_wall_resize=(0.05 if layout == "model" else 0.0)
+            shared_wall_resize=(0.03 if layout == "model" else 0.0)
             if self.shared_wall_resize is None else self.shared_wall_resize,
             manhattan=("lines" if method == "floorplane" and layout == "model" else "boundary")
             if self.manhattan is None else self.manhattan,
@@ -2247,7 +2257,8 @@ def solve_rooms(
             before = [ShpPolygon(p).area for p in polys]
             polys, _ = resize_at_shared_walls(
                 polys, theta, side_sigma=options.shared_wall_resize,
-                drift_sigma=options.shared_wall_drift, thickness=options.shared_wall_target,
+                drift_sigma=options.shared_wall_drift, scale_sigma=options.shared_wall_scale,
+                thickness=options.shared_wall_target,
                 max_overlap=options.shared_wall_overlap)
             for r, a0, p in zip(solved, before, polys, strict=True):
                 a1 = ShpPolygon(p).area

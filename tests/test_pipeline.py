@@ -874,12 +874,12 @@ def test_unknown_floor_is_one_for_the_storey(tmp_path, monkeypatch):
 
 def test_shared_wall_resize_defaults_by_layout_source_and_checks_its_values(lshape,
                                                                           monkeypatch):
-    """Learned layouts move rooms' sides at too-thin shared walls (0.05 m prior), true ones
+    """Learned layouts move rooms' sides at too-thin shared walls (0.03 m prior), true ones
     only move rooms; a bad value names its option."""
     import griha.pipeline as pipeline
 
     opts = PlanOptions()
-    assert opts.resolved("floorplane", layout="model").shared_wall_resize == 0.05
+    assert opts.resolved("floorplane", layout="model").shared_wall_resize == 0.03
     assert opts.resolved("floorplane", layout="oracle").shared_wall_resize == 0.0
     assert PlanOptions(shared_wall_resize=0.2).resolved(
         "floorplane", layout="oracle").shared_wall_resize == 0.2
@@ -907,4 +907,5 @@ def test_shared_wall_resize_defaults_by_layout_source_and_checks_its_values(lsha
     make_plan(capture, options=PlanOptions(shared_wall_resize=0.2, shared_wall_drift=0.3,
                                            shared_wall_target=0.12, shared_wall_overlap=0.5),
               inputs=a.inputs)
-    assert calls == [dict(side_sigma=0.2, drift_sigma=0.3, thickness=0.12, max_overlap=0.5)]
+    assert calls == [dict(side_sigma=0.2, drift_sigma=0.3, scale_sigma=0.0, thickness=0.12,
+                          max_overlap=0.5)]

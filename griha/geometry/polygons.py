@@ -369,6 +369,7 @@ def resize_at_shared_walls(
     *,
     side_sigma: float,
     drift_sigma: float = 0.1,
+    scale_sigma: float = 0.0,
     thickness: float = 0.15,
     thickness_sigma: float = 0.05,
     max_overlap: float = 0.8,
@@ -394,6 +395,8 @@ def resize_at_shared_walls(
         side_sigma: metres, the prior scatter of a room's side (the layouts' error);
             0 gives translations only.
         drift_sigma: metres, the prior scatter of a room's position (the poses' drift).
+        scale_sigma: the prior scatter of a room's scale about its centre, as a fraction
+            (a camera height off by 3 cm in 1.5 m scales the room by 2 %); 0: no scale term.
         thickness: metres, the wall thickness that too-thin shared walls are pulled to.
         thickness_sigma: metres, how closely.
         max_overlap: metres, the deepest overlap of two facing sides still taken for one
@@ -423,42 +426,45 @@ def resize_at_shared_walls(
              _facing_pairs(info, max(max_overlap, thickness), min_overlap)
              if -max_overlap <= gap < thickness]
     out = [pm.copy() for pm, _ in info]
+    if not pairs:
+        return [from_manhattan(pm, theta) for pm in out], []
     n = len(polygons)
     rect = [len(pm) == 4 and s is not None for pm, s in info]
-    for k in (0, 1):  # the plan coordinate across the walls
-        active = [(lo, up, gap) for lo, up, gap in pairs if 1 - lo[2] == k]
-        if not active:
-            continue
-        # unknowns per room: T, e_min, e_max; c_min = T + e_min, c_max = T + e_max
-        rows, rhs = [], []
-        for lo, up, gap in active:
-            r = np.zeros(3 * n)
-            r[3 * up[0]] += 1.0  # the upper room's lower side moves up: the gap grows
-            r[3 * lo[0]] -= 1.0
-            if rect[up[0]]:
-                r[3 * up[0] + 1] += 1.0
-            if rect[lo[0]]:
-                r[3 * lo[0] + 2] -= 1.0
-            rows.append(r / thickness_sigma)
-            rhs.append((thickness - gap) / thickness_sigma)
-        prior = np.zeros((3 * n, 3 * n))
-        for i in range(n):
-            prior[3 * i, 3 * i] = 1.0 / drift_sigma
-            s = side_sigma if rect[i] and side_sigma > 0 else 1e-9
-            prior[3 * i + 1, 3 * i + 1] = prior[3 * i + 2, 3 * i + 2] = 1.0 / s
-        a = np.vstack([np.array(rows), prior])
-        b = np.concatenate([rhs, np.zeros(3 * n)])
-        x = np.linalg.lstsq(a, b, rcond=None)[0].reshape(n, 3)
-        for i in range(n):
-            col = info[i][0][:, k]
+    centre = np.array([(pm.min(0) + pm.max(0)) / 2 for pm, _ in info])  # (n, 2)
+    # unknowns per room (7): T_x, T_y, the scale s, then e_min and e_max along x and along y;
+    # the face of room i at offset f across coordinate k moves by T_k + s (f - centre_k)
+    # (+ e for a rectangle's side)
+    rows, rhs = [], []
+    for lo, up, gap in pairs:
+        k = 1 - lo[2]
+        r = np.zeros(7 * n)
+        for face, sign, e_col in ((up, 1.0, 3 + 2 * k), (lo, -1.0, 4 + 2 * k)):
+            i = face[0]
+            r[7 * i + k] += sign  # the upper room's lower face moving up widens the gap
+            r[7 * i + 2] += sign * (face[3] - centre[i, k])
+            if rect[i]:
+                r[7 * i + e_col] += sign
+        rows.append(r / thickness_sigma)
+        rhs.append((thickness - gap) / thickness_sigma)
+    weights = []
+    for i in range(n):
+        e = side_sigma if rect[i] and side_sigma > 0 else 1e-9
+        weights += [1.0 / drift_sigma] * 2 + [1.0 / max(scale_sigma, 1e-9)] + [1.0 / e] * 4
+    a = np.vstack([np.array(rows), np.diag(weights)])
+    b = np.concatenate([rhs, np.zeros(7 * n)])
+    x = np.linalg.lstsq(a, b, rcond=None)[0].reshape(n, 7)
+    for i in range(n):
+        pm = info[i][0]
+        for k in (0, 1):
+            col = pm[:, k]
             lo_v, hi_v = col.min(), col.max()
-            e_min, e_max = (x[i, 1], x[i, 2]) if rect[i] else (0.0, 0.0)
+            e_min, e_max = (x[i, 3 + 2 * k], x[i, 4 + 2 * k]) if rect[i] else (0.0, 0.0)
+            new = centre[i, k] + (1.0 + x[i, 2]) * (col - centre[i, k]) + x[i, k]
             extent = hi_v - lo_v
-            shrink = max(e_min - e_max, 0.0)  # a positive e_min and a negative e_max shrink
-            if shrink > (1.0 - min_keep) * extent:
-                scale = (1.0 - min_keep) * extent / shrink
-                e_min, e_max = e_min * scale, e_max * scale
-            new = col + x[i, 0]
+            scaled = (1.0 + x[i, 2]) * extent
+            if scaled + e_max - e_min < min_keep * extent:  # never below min_keep of it
+                f = max(scaled - min_keep * extent, 0.0) / max(e_min - e_max, 1e-12)
+                e_min, e_max = e_min * min(f, 1.0), e_max * min(f, 1.0)
             new[np.isclose(col, lo_v)] += e_min
             new[np.isclose(col, hi_v)] += e_max
             out[i][:, k] = new

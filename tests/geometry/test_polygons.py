@@ -138,10 +138,26 @@ def test_resize_at_shared_walls_moves_l_rooms_whole_and_keeps_half_a_room():
     np.testing.assert_allclose(out[0] - out[0].mean(0), l_room - l_room.mean(0), atol=1e-9)
     assert Polygon(out[1]).area < 12.0  # the rectangle's side moved
     # an overlap of nearly a whole room cannot shrink a room below min_keep of its extent
-    # (the L moves whole, so the rectangle's side takes it all: 3.15 m of its 4 m)
-    c = RECT + [1.0, 0.0]
-    out, pairs = resize_at_shared_walls([l_room, c], 0.0, side_sigma=5.0, drift_sigma=1e-9,
-                                        max_overlap=4.0, min_keep=0.5)
-    assert pairs[0][2] == pytest.approx(-3.0)
-    assert out[1][:, 0].max() - out[1][:, 0].min() == pytest.approx(0.5 * 4.0)
+    # a 1 m wide room overlapping the L by 0.7 m: its side would take the 0.85 m to a
+    # 0.15 m wall (the L only moves, and hardly: drift_sigma tiny), but keeps half its width
+    narrow = np.array([[3.3, 0], [4.3, 0], [4.3, 3], [3.3, 3]], float)
+    out, pairs = resize_at_shared_walls([l_room, narrow], 0.0, side_sigma=5.0,
+                                        drift_sigma=1e-9, min_keep=0.5)
+    assert [(i, j, round(g, 6)) for i, j, g in pairs] == [(0, 1, -0.7)]
+    assert out[1][:, 0].max() - out[1][:, 0].min() == pytest.approx(0.5)
+    assert out[1][:, 0].max() == pytest.approx(4.3)
     np.testing.assert_allclose(out[0], l_room, atol=1e-6)
+
+
+def test_resize_at_shared_walls_scale_term_keeps_aspect():
+    """Scale alone (sides and positions held): minimising 400 (4 s + 0.3)^2 + 2 s^2 (0.05 m
+    wall tolerance, scale prior 1) gives s = -960 / 12804 for both rooms, about their
+    centres, so each keeps its aspect ratio."""
+    a = RECT.copy()
+    b = RECT + [3.85, 0.0]
+    out, _ = resize_at_shared_walls([a, b], 0.0, side_sigma=0.0, drift_sigma=1e-9,
+                                    scale_sigma=1.0)
+    s = -960 / 12804
+    for before, after in zip([a, b], out, strict=True):
+        np.testing.assert_allclose(after, before.mean(0) + (1 + s) * (before - before.mean(0)),
+                                   atol=1e-6)
