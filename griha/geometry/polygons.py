@@ -385,9 +385,11 @@ def resize_at_shared_walls(
     standard deviation ``drift_sigma``) plus one offset per side, ``e_min`` and ``e_max``
     (prior ``side_sigma``; rooms that are not rectangles take translations only), and every
     facing pair of sides whose gap is under ``thickness`` (down to ``-max_overlap``: rooms
-    overlapping) is pulled to ``thickness`` within ``thickness_sigma``. The corrections are
-    the least-squares solution of these Gaussian terms (per axis, linear); gaps of at least
-    ``thickness`` are left alone, as partitions differ.
+    overlapping) is pulled to ``thickness`` within ``thickness_sigma``. With ``scale_sigma``
+    each room may also scale about its centre (translations and scale only for rooms that
+    are not rectangles). The corrections are the least-squares solution of these Gaussian
+    terms (linear; the two axes meet only in the scale); gaps of at least ``thickness`` are
+    left alone, as partitions differ.
 
     Args:
         polygons: (N_i, 2) rectilinear room polygons in plan metres, counter-clockwise.
@@ -418,6 +420,10 @@ def resize_at_shared_walls(
     >>> [float(round(p[:, 0].max() - p[:, 0].min(), 3)) for p in out], round(pairs[0][2], 3)
     ([3.867, 3.017], -0.15)
     """
+    if not (drift_sigma > 0 and thickness_sigma > 0 and side_sigma >= 0 and scale_sigma >= 0):
+        raise ValueError("resize_at_shared_walls: drift_sigma and thickness_sigma must be > 0, "
+                         f"side_sigma and scale_sigma >= 0; got {drift_sigma}, "
+                         f"{thickness_sigma}, {side_sigma}, {scale_sigma}")
     info = []
     for poly in polygons:
         pm = to_manhattan(poly, theta)

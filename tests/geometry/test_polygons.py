@@ -161,3 +161,10 @@ def test_resize_at_shared_walls_scale_term_keeps_aspect():
     for before, after in zip([a, b], out, strict=True):
         np.testing.assert_allclose(after, before.mean(0) + (1 + s) * (before - before.mean(0)),
                                    atol=1e-6)
+
+
+def test_resize_at_shared_walls_refuses_non_positive_scatters():
+    with pytest.raises(ValueError, match="drift_sigma and thickness_sigma must be > 0"):
+        resize_at_shared_walls([RECT], 0.0, side_sigma=0.1, drift_sigma=0.0)
+    with pytest.raises(ValueError, match="side_sigma and scale_sigma >= 0"):
+        resize_at_shared_walls([RECT], 0.0, side_sigma=-0.1)
