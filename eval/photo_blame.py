@@ -128,17 +128,17 @@ def main(argv: list[str] | None = None) -> int:
                 warnings.simplefilter("ignore")
                 learned = make_plan(capture, layout="model", depth="model", doors="none",
                                     options=options)
+                base = room_errors(learned, areas)
+                total_err += sum(abs(e) for e in base.values())
+                n_rooms += len(base)
+                examined = {room: e for room, e in base.items() if abs(e) > args.min_error}
+                if not examined:
+                    continue  # no true layouts to read
                 # the true layouts of the photos as make_plan turns them upright
                 upright = upright_capture(capture) if options.upright else capture
                 true = load_inputs(upright, layout="oracle", doors="none",
                                    options=options).layouts
-                base = room_errors(learned, areas)
-                total_err += sum(abs(e) for e in base.values())
-                n_rooms += len(base)
-
-                for room, err in base.items():
-                    if abs(err) <= args.min_error:
-                        continue
+                for room, err in examined.items():
                     bad += 1
                     best = abs(err)
                     for f in capture.frames_of(room):

@@ -95,6 +95,7 @@ from griha.geometry.walls import (
     segment_from_points,
 )
 from griha.io import Capture, Door, Frame, Plan, Room
+from griha.io.plan import signed_area
 
 __all__ = [
     "METHODS",
@@ -2252,16 +2253,14 @@ def solve_rooms(
         polys = snap_collinear(polys, theta, tolerance=options.collinear_tolerance)
     if polys and options.shared_walls:
         if options.shared_wall_resize:
-            from shapely.geometry import Polygon as ShpPolygon
-
-            before = [ShpPolygon(p).area for p in polys]
+            before = [abs(signed_area(p)) for p in polys]
             polys, _ = resize_at_shared_walls(
                 polys, theta, side_sigma=options.shared_wall_resize,
                 drift_sigma=options.shared_wall_drift, scale_sigma=options.shared_wall_scale,
                 thickness=options.shared_wall_target,
                 max_overlap=options.shared_wall_overlap)
             for r, a0, p in zip(solved, before, polys, strict=True):
-                a1 = ShpPolygon(p).area
+                a1 = abs(signed_area(p))
                 if abs(a1 - a0) > 0.01 * a0:
                     r.warnings.append(
                         f"room {r.id!r}: sides moved where a shared wall with a neighbour "
