@@ -30,7 +30,6 @@ preset and variant).
 from __future__ import annotations
 
 import argparse
-import ast
 import sys
 import time
 import warnings
@@ -43,33 +42,13 @@ PRESETS = ["classrooms", "offices", "labs"]
 
 
 def parse_variant(text: str) -> tuple[str, dict]:
-    """``"NAME:KEY=VALUE,..."`` -> ``(NAME, {KEY: value})``.
+    """:func:`griha.evaluation.plans.parse_variant`; a bad one stops with its message."""
+    from griha.evaluation.plans import parse_variant as parse
 
-    >>> parse_variant("no-rescue:ceiling_rescue=false,ceiling_tolerance=0.1")
-    ('no-rescue', {'ceiling_rescue': False, 'ceiling_tolerance': 0.1})
-    >>> parse_variant("default")
-    ('default', {})
-    """
-    from dataclasses import fields
-
-    from griha.pipeline import PlanOptions
-
-    name, _, spec = text.partition(":")
-    known = {f.name for f in fields(PlanOptions)}
-    out: dict = {}
-    for item in filter(None, spec.split(",")):
-        key, eq, value = item.partition("=")
-        key = key.strip()
-        if not eq or key not in known:
-            raise SystemExit(f"--variant {text!r}: {item!r} is not KEY=VALUE with KEY one of "
-                             f"PlanOptions' fields ({', '.join(sorted(known))})")
-        lit = {"true": "True", "false": "False", "none": "None"}.get(value.strip().lower(),
-                                                                     value.strip())
-        try:
-            out[key] = ast.literal_eval(lit)
-        except (ValueError, SyntaxError):
-            out[key] = value.strip()  # a plain string such as floor=capture
-    return name, out
+    try:
+        return parse(text)
+    except ValueError as exc:
+        raise SystemExit(f"--variant {exc}") from None
 
 
 def collect(roots: Path, splits: list[str], limit: int | None, bench: Path | None,

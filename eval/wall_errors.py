@@ -2,7 +2,7 @@
 
     python eval/wall_errors.py --bench data/generated/heldout30/320x240
         [--presets classrooms offices labs] [--limit 10] [--layout model] [--poses capture]
-        [--stereo] [--out results/wall_errors]
+        [--stereo] [--options KEY=VALUE,...] [--out results/wall_errors]
 
 Plans every synthetic capture of ``--bench`` (the depth network, no doors, default options;
 ``--layout oracle`` for the capture's layouts; ``--poses true`` for the true poses of
@@ -14,6 +14,8 @@ whole room drops out and what is left is the wall's own error, outward positive.
 ``--stereo`` each side is also placed by plane-sweep stereo over the room's photos
 (:func:`griha.geometry.planesweep.wall_sweep`, 1 m either side of the planned wall, the
 network's label maps as masks), with the same poses, and scored the same way.
+``--options`` changes :class:`griha.pipeline.PlanOptions` fields (``eval/model_plans.py``'s
+variant syntax without the name).
 
 Writes ``<out>.csv`` (one row per side) and ``<out>.md`` (per preset: the sides' outward
 error, how many are off by more than 15 cm inward and outward, the rooms' area errors and
@@ -103,6 +105,7 @@ def _summary(rows: list[dict], rooms: list[dict], stereo: bool) -> list[str]:
 def main(argv: list[str] | None = None) -> int:
     from tqdm import tqdm
 
+    from griha.evaluation.plans import parse_variant
     from griha.evaluation.walls import pose_frame_error, side_errors, truth_in_pose_frame
     from griha.io import read_capture
     from griha.io.upright import upright_capture
@@ -123,10 +126,16 @@ def main(argv: list[str] | None = None) -> int:
                          "written ones with the true rotations (or true camera centres) only")
     ap.add_argument("--stereo", action="store_true",
                     help="also place each side by plane-sweep stereo over the room's photos")
+    ap.add_argument("--options", default="",
+                    help="PlanOptions fields to change, KEY=VALUE,... (default: none)")
     ap.add_argument("--out", type=Path, default=Path("results/wall_errors"))
     args = ap.parse_args(argv)
     t0 = time.time()
-    options = PlanOptions()
+    try:
+        changed = parse_variant(f"options:{args.options}")[1]
+    except ValueError as exc:
+        raise SystemExit(f"--options {exc}") from None
+    options = PlanOptions(**changed)
     rows: list[dict] = []
     rooms: list[dict] = []
     folders: list[Path] = []
@@ -188,7 +197,8 @@ def main(argv: list[str] | None = None) -> int:
         f"Command: `python eval/wall_errors.py {' '.join(sys.argv[1:] if argv is None else argv)}`"
         "  ",
         f"Commit: `{git_commit()}`; {time.time() - t0:.0f} s. Layouts: {args.layout}; poses: "
-        f"{args.poses}; the depth network, no doors, default options. Each rectangular room's "
+        f"{args.poses}; the depth network, no doors, options "
+        f"{changed or 'default'}. Each rectangular room's "
         "sides against the true room carried into the frame of the room's own photos (their "
         "mean yaw and shift error); outward positive. " + describe(folders), "",
         "| " + " | ".join(head) + " |", "| --- |" + " ---: |" * (len(head) - 1),

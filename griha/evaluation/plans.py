@@ -7,6 +7,7 @@ so no benchmark floor is ever trained on.
 
 from __future__ import annotations
 
+import ast
 import json
 import os
 import shutil
@@ -21,6 +22,7 @@ __all__ = [
     "BENCH_SEED_BASE",
     "PlanSetting",
     "bench_capture",
+    "parse_variant",
     "run_plan_setting",
     "setting_tag",
 ]
@@ -62,6 +64,39 @@ class PlanSetting:
     options: dict[str, Any] = field(default_factory=dict)
     doors: str | None = None
     l_shaped: float | None = None
+
+
+def parse_variant(text: str) -> tuple[str, dict]:
+    """``"NAME:KEY=VALUE,..."`` -> ``(NAME, {KEY: value})``, KEYs :class:`PlanOptions` fields.
+
+    Values are Python literals (``true`` / ``false`` / ``none`` in any case too), else plain
+    strings. Raises ValueError naming the item that is not ``KEY=VALUE`` of a known field.
+
+    >>> parse_variant("no-rescue:ceiling_rescue=false,ceiling_tolerance=0.1")
+    ('no-rescue', {'ceiling_rescue': False, 'ceiling_tolerance': 0.1})
+    >>> parse_variant("default")
+    ('default', {})
+    """
+    from dataclasses import fields
+
+    from griha.pipeline import PlanOptions
+
+    name, _, spec = text.partition(":")
+    known = {f.name for f in fields(PlanOptions)}
+    out: dict = {}
+    for item in filter(None, spec.split(",")):
+        key, eq, value = item.partition("=")
+        key = key.strip()
+        if not eq or key not in known:
+            raise ValueError(f"{text!r}: {item!r} is not KEY=VALUE with KEY one of "
+                             f"PlanOptions' fields ({', '.join(sorted(known))})")
+        lit = {"true": "True", "false": "False", "none": "None"}.get(value.strip().lower(),
+                                                                     value.strip())
+        try:
+            out[key] = ast.literal_eval(lit)
+        except (ValueError, SyntaxError):
+            out[key] = value.strip()  # a plain string such as floor=capture
+    return name, out
 
 
 def setting_tag(s: PlanSetting) -> str:

@@ -82,3 +82,10 @@ def test_a_bench_without_the_preset_says_so(tmp_path, capsys):
     assert we.main(["--bench", str(tmp_path / "empty"), "--presets", "labs",
                     "--out", str(tmp_path / "w")]) == 2
     assert "no labs captures" in capsys.readouterr().err
+
+
+def test_options_change_plan_options_and_a_bad_one_is_named(tmp_path):
+    we = load_script("eval/wall_errors.py")
+    with pytest.raises(SystemExit, match="no_such_option"):
+        we.main(["--bench", str(tmp_path), "--options", "no_such_option=1",
+                 "--out", str(tmp_path / "w")])
