@@ -1,13 +1,15 @@
 """How far is each planned wall from the true one, once pose drift is taken out?
 
     python eval/wall_errors.py --bench data/generated/heldout30/320x240
-        [--presets classrooms offices labs] [--limit 10] [--layout model] [--poses capture]
+        [--presets classrooms offices labs] [--limit 10] [--layout model] [--depth model]
+        [--poses capture]
         [--stereo] [--options KEY=VALUE,...] [--out results/wall_errors]
 
 Plans every synthetic capture of ``--bench`` (the depth network, no doors, default options;
-``--layout oracle`` for the capture's layouts; ``--poses true`` for the true poses of
-``synth.json`` instead of the written ARCore-like ones, ``true-rotations`` or
-``true-centres`` for the written poses with only their rotations or camera centres true)
+``--layout oracle`` for the capture's layouts, ``--depth oracle`` for its depth files;
+``--poses true`` for the true poses of ``synth.json`` instead of the written ARCore-like ones,
+``true-rotations`` or ``true-centres`` for the written poses with only their rotations or
+camera centres true)
 and compares each side of every rectangular room with the true room carried into the frame
 of the room's own photos (:mod:`griha.evaluation.walls`), so that the drift that moves a
 whole room drops out and what is left is the wall's own error, outward positive. With
@@ -121,6 +123,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--presets", nargs="+", default=PRESETS)
     ap.add_argument("--limit", type=int, default=10, help="captures per preset")
     ap.add_argument("--layout", choices=["model", "oracle"], default="model")
+    ap.add_argument("--depth", choices=["model", "oracle"], default="model",
+                    help="the depth network's maps or the capture's depth files")
     ap.add_argument("--poses", choices=list(POSES), default="capture",
                     help="plan with the written poses, the true ones of synth.json, or the "
                          "written ones with the true rotations (or true camera centres) only")
@@ -156,7 +160,7 @@ def main(argv: list[str] | None = None) -> int:
                      for r in capture.ground_truth.rooms}
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
-                result = make_plan(capture, layout=args.layout, depth="model", doors="none",
+                result = make_plan(capture, layout=args.layout, depth=args.depth, doors="none",
                                    options=options)
             upright = upright_capture(capture) if args.stereo and options.upright else capture
             true_frames = {f.id: f for f in true_cap.frames}
@@ -196,8 +200,8 @@ def main(argv: list[str] | None = None) -> int:
         "# Each wall's error, pose drift taken out", "",
         f"Command: `python eval/wall_errors.py {' '.join(sys.argv[1:] if argv is None else argv)}`"
         "  ",
-        f"Commit: `{git_commit()}`; {time.time() - t0:.0f} s. Layouts: {args.layout}; poses: "
-        f"{args.poses}; the depth network, no doors, options "
+        f"Commit: `{git_commit()}`; {time.time() - t0:.0f} s. Layouts: {args.layout}; depth: "
+        f"{args.depth}; poses: {args.poses}; no doors, options "
         f"{changed or 'default'}. Each rectangular room's "
         "sides against the true room carried into the frame of the room's own photos (their "
         "mean yaw and shift error); outward positive. " + describe(folders), "",

@@ -90,9 +90,14 @@ def side_errors(
 ) -> dict[tuple[int, int], tuple[float, float, float]]:
     """Outward error of each side of a planned room against the true room.
 
-    Both polygons are taken by their bounding boxes in the Manhattan frame (a rectangle is its
-    box); side ``(axis, 0)`` is the box's low side along Manhattan coordinate ``axis``,
-    ``(axis, 1)`` its high side.
+    The planned room is regularised to the building's Manhattan frame ``theta``; the true one
+    may be turned against it by the yaw error its photos keep (each photo's drift differs, and
+    the plan takes the building's axes), which would widen the true room's bounding box in
+    that frame by a centimetre or two per side and look like walls planned too far in. So the
+    true room is first turned about its centroid onto the frame (by its longest side's
+    direction, the nearest to ``theta`` modulo 90 degrees). Both are then taken by their
+    bounding boxes in the frame (a rectangle is its box); side ``(axis, 0)`` is the box's low
+    side along Manhattan coordinate ``axis``, ``(axis, 1)`` its high side.
 
     Args:
         estimate: (N, 2) planned polygon, plan metres.
@@ -108,8 +113,13 @@ def side_errors(
     >>> {k: round(v[0], 3) + 0.0 for k, v in e.items()}
     {(0, 0): 0.0, (0, 1): 0.1, (1, 0): 0.0, (1, 1): -0.2}
     """
+    tp = np.asarray(truth, dtype=np.float64)
+    edges = np.roll(tp, -1, axis=0) - tp
+    longest = edges[int(np.argmax(np.hypot(edges[:, 0], edges[:, 1])))]
+    turn = (np.arctan2(longest[1], longest[0]) - theta + np.pi / 4) % (np.pi / 2) - np.pi / 4
+    centre = tp.mean(axis=0)
+    tm = to_manhattan(tp - centre, theta + turn) + to_manhattan(centre[None], theta)
     em = to_manhattan(np.asarray(estimate, dtype=np.float64), theta)
-    tm = to_manhattan(np.asarray(truth, dtype=np.float64), theta)
     out = {}
     for k in (0, 1):
         for s, pick, sign in ((0, np.min, -1.0), (1, np.max, 1.0)):

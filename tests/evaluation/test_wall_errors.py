@@ -59,6 +59,20 @@ def test_side_errors_in_a_turned_manhattan_frame():
     assert e[(0, 1)][1:] == pytest.approx((4.1, 4.0))
 
 
+def test_a_true_room_turned_against_the_frame_is_not_a_wider_one():
+    """The true room turned 1 degree about its centroid (its photos kept that much yaw error
+    while the plan took the building's axes): the same sides, not a bounding box 2-3 cm
+    wider on each side."""
+    from griha.geometry.manhattan import from_manhattan, rotation_2d
+
+    box = np.array([[0, 0], [7, 0], [7, 5], [0, 5]], float)
+    truth = from_manhattan(box, 0.3)
+    c = truth.mean(0)
+    turned = (truth - c) @ rotation_2d(np.deg2rad(1.0)).T + c
+    e = side_errors(truth, turned, 0.3)
+    assert [v[0] for v in e.values()] == pytest.approx([0.0] * 4, abs=1e-9)
+
+
 def test_sample_with_true_layouts_and_poses_has_walls_to_centimetres(tmp_path):
     """The offices sample with its own layouts and the true poses: every rectangular room's
     sides within 10 cm of the truth in the room's frame; one row per side of each room."""
