@@ -9,10 +9,14 @@ It needs no layout beyond which pixels are wall or ceiling (the mask) and no hei
 texture of the wall (posters, sockets, frames, the wall-ceiling edge itself) does the work,
 not the wall's foot, which furniture hides.
 
-What it is worth (``eval/wall_errors.py``): with the synthetic world's exact poses, a wall's
-offset to about 2 cm (median); with its ARCore-like pose errors (1 cm and 0.3 degrees of
-jitter per photo, drift between the photos of a room) several times worse than the layout
-network's walls, so it is a measurement, not a step of the pipeline.
+What it is worth (``python eval/wall_errors.py --bench data/generated/heldout30/320x240
+--stereo [--poses true]``, 10 held-out floors per preset, ``results/wall_errors_heldout30*``):
+with the synthetic world's exact poses the sides it can score come out within 1.7 / 1.4 /
+1.9 cm (median, classrooms / offices / labs) against 4.7 / 2.8 / 7.5 cm for the plan's walls
+from the layout network, but 10 / 9 / 19 % of them more than 0.3 m off; with the written
+ARCore-like poses (a room's photos a couple of centimetres and a few tenths of a degree apart
+from each other) 15.1 / 6.9 / 16.7 cm against 8.8 / 4.5 / 6.1 cm. It is a measurement,
+not a step of the pipeline: it would need the photos' relative poses refined first.
 """
 
 from __future__ import annotations
