@@ -19,10 +19,12 @@ network's label maps as masks), with the same poses, and scored the same way.
 ``--options`` changes :class:`griha.pipeline.PlanOptions` fields (``eval/model_plans.py``'s
 variant syntax without the name).
 
-Writes ``<out>.csv`` (one row per side) and ``<out>.md`` (per preset: the sides' outward
-error, how many are off by more than 15 cm inward and outward, the rooms' area errors and
-the share of the summed room error that rooms over 10 % carry; with ``--stereo`` the sweep's
-errors on the sides it could score, against the plan's on the same sides).
+Writes ``<out>.csv`` (one row per side) and ``<out>.md`` (per preset: the widths' errors,
+which do not depend on where a room stands, the rooms' area errors and the share of the
+summed room error that rooms over 10 % carry; the sides' outward errors, in which a room's
+position error left over counts too, and how many are off by more than 15 cm inward and
+outward; with ``--stereo`` the sweep's errors on the sides and widths it could score, against
+the plan's on the same ones).
 """
 
 from __future__ import annotations
@@ -34,6 +36,7 @@ import warnings
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import NDArray
 
 PRESETS = ["classrooms", "offices", "labs"]
 #: ``--poses`` choice -> (true centres, true rotations)
@@ -84,24 +87,65 @@ def stereo_sides(upright, result, room: str, polygon, floor_y, *, reach: float =
     return out
 
 
-def _summary(rows: list[dict], rooms: list[dict], stereo: bool) -> list[str]:
-    e = np.array([r["outward_error_m"] for r in rows])
-    a = np.abs(np.array([r["area_error_pct"] for r in rooms]))
-    big = a[a > 10].sum() / a.sum() if a.sum() > 0 else 0.0
-    cells = [f"{len(e)}", f"{e.mean():+.3f}", f"{np.median(e):+.3f}",
-             f"{np.sqrt(np.mean(e ** 2)):.3f}", f"{np.median(np.abs(e)):.3f}",
-             f"{np.percentile(e, 5):+.3f} / {np.percentile(e, 95):+.3f}",
-             f"{100 * np.mean(e < -0.15):.0f} / {100 * np.mean(e > 0.15):.0f}",
-             f"{len(a)}", f"{np.median(a):.2f} / {a.mean():.2f}", f"{100 * big:.0f} %"]
-    if stereo:
-        m = np.array([np.isfinite(r["stereo_error_m"]) for r in rows])
-        st = np.array([r["stereo_error_m"] for r in rows])[m]
-        pl = e[m]
-        cells += [f"{m.sum()}",
-                  f"{np.median(np.abs(pl)):.3f} / {np.median(np.abs(st)):.3f}" if m.any() else "",
-                  f"{100 * np.mean(np.abs(pl) > 0.3):.0f} / {100 * np.mean(np.abs(st) > 0.3):.0f}"
-                  if m.any() else ""]
-    return cells
+def width_errors(rows: list[dict]) -> tuple[NDArray, NDArray]:
+    """Per room and axis with both sides: the planned width's error and the sweep's (metres).
+
+    A width is the sum of its two sides' outward errors, so it does not depend on where the
+    room stands (drift the frame did not take out, or a move by the shared-wall step).
+    """
+    sides: dict[tuple, dict[int, dict]] = {}
+    for r in rows:
+        sides.setdefault((r["capture"], r["room"], r["axis"]), {})[r["side"]] = r
+    plan, sweep = [], []
+    for pair in sides.values():
+        if 0 in pair and 1 in pair:
+            plan.append(pair[0]["outward_error_m"] + pair[1]["outward_error_m"])
+            sweep.append(pair[0]["stereo_error_m"] + pair[1]["stereo_error_m"])
+    return np.array(plan), np.array(sweep)
+
+
+def _tables(presets, rows, rooms, stereo: bool) -> list[str]:
+    """The markdown tables of :func:`main`: widths and rooms, sides, the sweep."""
+    out = ["Widths (translation-free) and rooms:", "",
+           "| preset | rooms | widths | width error mean m | median abs m | rms m | % over 0.2 m "
+           "| area error median / mean % | share of the room error in rooms over 10 % |",
+           "| --- |" + " ---: |" * 8]
+    side_t = ["", "Sides, in the frame of the room's photos (outward positive; a room's "
+              "position error counts here):", "",
+              "| preset | sides | mean m | median m | median abs m | 5th / 95th percentile m | "
+              "% over 0.15 m inward / outward |", "| --- |" + " ---: |" * 6]
+    sweep_t = ["", "Plane-sweep stereo, on the sides and widths it could score:", "",
+               "| preset | sides swept | median abs error m, plan / sweep | % over 0.3 m, plan "
+               "/ sweep | widths swept | width median abs error m, plan / sweep |",
+               "| --- |" + " ---: |" * 5]
+    for preset in presets:
+        pr = [r for r in rows if r["preset"] == preset]
+        rm = [r for r in rooms if r["preset"] == preset]
+        if not (pr and rm):
+            continue
+        a = np.abs(np.array([r["area_error_pct"] for r in rm]))
+        big = a[a > 10].sum() / a.sum() if a.sum() > 0 else 0.0
+        w, ws = width_errors(pr)
+        out.append(f"| {preset} | {len(rm)} | {len(w)} | {w.mean():+.3f} | "
+                   f"{np.median(np.abs(w)):.3f} | {np.sqrt(np.mean(w ** 2)):.3f} | "
+                   f"{100 * np.mean(np.abs(w) > 0.2):.0f} | {np.median(a):.2f} / {a.mean():.2f} | "
+                   f"{100 * big:.0f} % |")
+        e = np.array([r["outward_error_m"] for r in pr])
+        side_t.append(f"| {preset} | {len(e)} | {e.mean():+.3f} | {np.median(e):+.3f} | "
+                      f"{np.median(np.abs(e)):.3f} | {np.percentile(e, 5):+.3f} / "
+                      f"{np.percentile(e, 95):+.3f} | {100 * np.mean(e < -0.15):.0f} / "
+                      f"{100 * np.mean(e > 0.15):.0f} |")
+        if stereo:
+            st = np.array([r["stereo_error_m"] for r in pr])
+            m, mw = np.isfinite(st), np.isfinite(ws)
+            if m.any():
+                sweep_t.append(
+                    f"| {preset} | {m.sum()} | {np.median(np.abs(e[m])):.3f} / "
+                    f"{np.median(np.abs(st[m])):.3f} | {100 * np.mean(np.abs(e[m]) > 0.3):.0f} / "
+                    f"{100 * np.mean(np.abs(st[m]) > 0.3):.0f} | {mw.sum()} | "
+                    + (f"{np.median(np.abs(w[mw])):.3f} / {np.median(np.abs(ws[mw])):.3f} |"
+                       if mw.any() else " |"))
+    return out + side_t + (sweep_t if stereo else [])
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -191,27 +235,18 @@ def main(argv: list[str] | None = None) -> int:
                                  "stereo_margin": st[1], "stereo_pairs": st[2]})
     args.out.parent.mkdir(parents=True, exist_ok=True)
     write_rows_csv(args.out.with_suffix(".csv"), rows)
-    head = ["preset", "sides", "outward error mean m", "median m", "rms m", "median abs m",
-            "5th / 95th percentile m", "% over 0.15 m inward / outward", "rooms",
-            "area error median / mean %", "share of the room error in rooms over 10 %"]
-    if args.stereo:
-        head += ["sides swept", "median abs error m, plan / sweep", "% over 0.3 m, plan / sweep"]
     lines = [
         "# Each wall's error, pose drift taken out", "",
         f"Command: `python eval/wall_errors.py {' '.join(sys.argv[1:] if argv is None else argv)}`"
         "  ",
         f"Commit: `{git_commit()}`; {time.time() - t0:.0f} s. Layouts: {args.layout}; depth: "
         f"{args.depth}; poses: {args.poses}; no doors, options "
-        f"{changed or 'default'}. Each rectangular room's "
-        "sides against the true room carried into the frame of the room's own photos (their "
-        "mean yaw and shift error); outward positive. " + describe(folders), "",
-        "| " + " | ".join(head) + " |", "| --- |" + " ---: |" * (len(head) - 1),
+        f"{changed or 'default'}. Each rectangular room's sides against the true room carried "
+        "into the frame of the room's own photos (their mean yaw and shift error) and turned "
+        "onto the plan's Manhattan frame; a width is the sum of its two sides' outward errors. "
+        + describe(folders), "",
+        *_tables(args.presets, rows, rooms, args.stereo),
     ]
-    for preset in args.presets:
-        pr = [r for r in rows if r["preset"] == preset]
-        rm = [r for r in rooms if r["preset"] == preset]
-        if pr and rm:
-            lines.append(f"| {preset} | " + " | ".join(_summary(pr, rm, args.stereo)) + " |")
     args.out.with_suffix(".md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
     return 0
