@@ -103,3 +103,20 @@ def test_options_change_plan_options_and_a_bad_one_is_named(tmp_path):
     with pytest.raises(SystemExit, match="no_such_option"):
         we.main(["--bench", str(tmp_path), "--options", "no_such_option=1",
                  "--out", str(tmp_path / "w")])
+
+
+def test_sample_sweep_with_true_poses_finds_the_walls_it_scores(tmp_path):
+    """--stereo on the offices sample with its own layouts and the true poses: the sweep
+    scores some sides, most of them within 5 cm of the truth, and its table is written."""
+    we = load_script("eval/wall_errors.py")
+    bench = tmp_path / "bench"
+    shutil.copytree(REPO_ROOT / "data" / "samples" / "offices", bench / "offices_900000_s")
+    out = tmp_path / "walls"
+    assert we.main(["--bench", str(bench), "--presets", "offices", "--layout", "oracle",
+                    "--depth", "oracle", "--poses", "true", "--stereo", "--out", str(out)]) == 0
+    rows = list(csv.DictReader(open(out.with_suffix(".csv"))))
+    swept = np.array([float(r["stereo_error_m"]) for r in rows])
+    swept = swept[np.isfinite(swept)]
+    assert len(swept) >= 4
+    assert np.mean(np.abs(swept) < 0.05) >= 0.5
+    assert "Plane-sweep stereo" in out.with_suffix(".md").read_text()
