@@ -21,10 +21,11 @@ variant syntax without the name).
 
 Writes ``<out>.csv`` (one row per side) and ``<out>.md`` (per preset: the widths' errors,
 which do not depend on where a room stands, the rooms' area errors and the share of the
-summed room error that rooms over 10 % carry; the sides' outward errors, in which a room's
-position error left over counts too, and how many are off by more than 15 cm inward and
-outward; with ``--stereo`` the sweep's errors on the sides and widths it could score, against
-the plan's on the same ones).
+summed room error that rooms over 10 % carry, and how far the floor calibration raised the
+rooms' floors (with the true poses any offset is an error: a raised floor shrinks a room);
+the sides' outward errors, in which a room's position error left over counts too, and how
+many are off by more than 15 cm inward and outward; with ``--stereo`` the sweep's errors on
+the sides and widths it could score, against the plan's on the same ones).
 """
 
 from __future__ import annotations
@@ -108,8 +109,9 @@ def _tables(presets, rows, rooms, stereo: bool) -> list[str]:
     """The markdown tables of :func:`main`: widths and rooms, sides, the sweep."""
     out = ["Widths (translation-free) and rooms:", "",
            "| preset | rooms | widths | width error mean m | median abs m | rms m | % over 0.2 m "
-           "| area error median / mean % | share of the room error in rooms over 10 % |",
-           "| --- |" + " ---: |" * 8]
+           "| area error median / mean % | share of the room error in rooms over 10 % | floor "
+           "raised by the calibration, mean / rms cm |",
+           "| --- |" + " ---: |" * 9]
     side_t = ["", "Sides, in the frame of the room's photos (outward positive; a room's "
               "position error counts here):", "",
               "| preset | sides | mean m | median m | median abs m | 5th / 95th percentile m | "
@@ -126,10 +128,13 @@ def _tables(presets, rows, rooms, stereo: bool) -> list[str]:
         a = np.abs(np.array([r["area_error_pct"] for r in rm]))
         big = a[a > 10].sum() / a.sum() if a.sum() > 0 else 0.0
         w, ws = width_errors(pr)
+        fl = 100 * np.array([r["floor_offset_m"] for r in rm], dtype=np.float64)
+        fl = fl[np.isfinite(fl)]
+        floor = f"{fl.mean():+.2f} / {np.sqrt(np.mean(fl ** 2)):.2f}" if len(fl) else ""
         out.append(f"| {preset} | {len(rm)} | {len(w)} | {w.mean():+.3f} | "
                    f"{np.median(np.abs(w)):.3f} | {np.sqrt(np.mean(w ** 2)):.3f} | "
                    f"{100 * np.mean(np.abs(w) > 0.2):.0f} | {np.median(a):.2f} / {a.mean():.2f} | "
-                   f"{100 * big:.0f} % |")
+                   f"{100 * big:.0f} % | {floor} |")
         e = np.array([r["outward_error_m"] for r in pr])
         side_t.append(f"| {preset} | {len(e)} | {e.mean():+.3f} | {np.median(e):+.3f} | "
                       f"{np.median(np.abs(e)):.3f} | {np.percentile(e, 5):+.3f} / "
@@ -219,8 +224,10 @@ def main(argv: list[str] | None = None) -> int:
                     [true_frames[f.id].pose.rotation for f in frames])
                 gt = truth_in_pose_frame(truth[room.id], yaw, shift)
                 area = 100.0 * (polygon_area(est) / polygon_area(truth[room.id]) - 1.0)
+                floor = room.floor.offset if room.floor is not None else np.nan
                 rooms.append({"preset": preset, "capture": str(cap_dir), "room": room.id,
-                              "area_error_pct": area, "corners": len(est)})
+                              "area_error_pct": area, "corners": len(est),
+                              "floor_offset_m": floor})
                 if len(est) != 4 or len(gt) != 4:
                     continue  # an L room's sides are not its box's
                 sides = side_errors(est, gt, result.theta)
