@@ -98,7 +98,8 @@ def wall_sweep(
         left out) and the number of pairs scored.
 
     Raises:
-        ValueError: when the lists differ in length or ``axis`` is not 0 or 1.
+        ValueError: when the lists differ in length, a label map is not its photo's size or
+            ``axis`` is not 0 or 1.
     """
     n = len(images)
     if not (len(labels) == len(Ks) == len(translations) == len(rotations) == n):
@@ -107,6 +108,10 @@ def wall_sweep(
                          f"{len(translations)}, {len(rotations)}")
     if axis not in (0, 1):
         raise ValueError(f"wall_sweep: axis must be 0 or 1, got {axis!r}")
+    for i, (im, lab) in enumerate(zip(images, labels, strict=True)):
+        if np.shape(im)[:2] != np.shape(lab):
+            raise ValueError(f"wall_sweep: photo {i} is {np.shape(im)[:2]} but its label map "
+                             f"{np.shape(lab)}")
     import cv2
 
     offsets = np.asarray(offsets, dtype=np.float64).reshape(-1)

@@ -59,5 +59,8 @@ def test_bad_arguments_are_named():
     with pytest.raises(ValueError, match="axis"):
         wall_sweep([photo[0]], [photo[1]], [K], [photo[2]], [photo[3]], theta=0.0, axis=2,
                    offsets=[5.0], reference=5.0, span=(0, 4))
+    with pytest.raises(ValueError, match="label map"):
+        wall_sweep([photo[0]], [photo[1][:-1]], [K], [photo[2]], [photo[3]], theta=0.0, axis=1,
+                   offsets=[5.0], reference=5.0, span=(0, 4))
     with pytest.raises(ValueError, match="scores"):
         sweep_offset([0.1, 0.2], [1.0])
