@@ -13,8 +13,9 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from griha.geometry.camera import quat_to_matrix
-from griha.geometry.manhattan import to_manhattan
+from griha.geometry.camera import plan_to_world, quat_to_matrix, world_to_plan
+from griha.geometry.manhattan import axis_deviation, to_manhattan
+from griha.synth.poses import rot_y
 
 __all__ = ["pose_frame_error", "truth_in_pose_frame", "side_errors"]
 
@@ -58,9 +59,7 @@ def pose_frame_error(
         d = quat_to_matrix(qi) @ quat_to_matrix(qti).T
         yaws.append(np.arctan2(d[0, 2], d[0, 0]))
     yaw = float(np.arctan2(np.mean(np.sin(yaws)), np.mean(np.cos(yaws))))
-    c, s = np.cos(yaw), np.sin(yaw)
-    r = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-    return yaw, (t - tt @ r.T).mean(axis=0)
+    return yaw, (t - tt @ rot_y(yaw).T).mean(axis=0)
 
 
 def truth_in_pose_frame(polygon: ArrayLike, yaw: float, shift: ArrayLike) -> NDArray[np.float64]:
@@ -77,12 +76,8 @@ def truth_in_pose_frame(polygon: ArrayLike, yaw: float, shift: ArrayLike) -> NDA
     >>> truth_in_pose_frame([[1.0, 0.0]], np.pi / 2, [0.0, 0.0, 1.0]).round(6) + 0.0
     array([[0., 0.]])
     """
-    p = np.asarray(polygon, dtype=np.float64).reshape(-1, 2)
-    world = np.stack([p[:, 0], np.zeros(len(p)), -p[:, 1]], axis=1)
-    c, s = np.cos(yaw), np.sin(yaw)
-    r = np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-    q = world @ r.T + np.asarray(shift, dtype=np.float64).reshape(3)
-    return np.stack([q[:, 0], -q[:, 2]], axis=1)
+    world = plan_to_world(np.asarray(polygon, dtype=np.float64).reshape(-1, 2))
+    return world_to_plan(world @ rot_y(yaw).T + np.asarray(shift, dtype=np.float64).reshape(3))
 
 
 def side_errors(
@@ -116,7 +111,7 @@ def side_errors(
     tp = np.asarray(truth, dtype=np.float64)
     edges = np.roll(tp, -1, axis=0) - tp
     longest = edges[int(np.argmax(np.hypot(edges[:, 0], edges[:, 1])))]
-    turn = (np.arctan2(longest[1], longest[0]) - theta + np.pi / 4) % (np.pi / 2) - np.pi / 4
+    turn = float(axis_deviation(np.arctan2(longest[1], longest[0]), theta))
     centre = tp.mean(axis=0)
     tm = to_manhattan(tp - centre, theta + turn) + to_manhattan(centre[None], theta)
     em = to_manhattan(np.asarray(estimate, dtype=np.float64), theta)

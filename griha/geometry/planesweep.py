@@ -124,11 +124,9 @@ def wall_sweep(
         for k in range(1, edge + 1):  # ceiling rows just above a wall pixel
             near[:-k] |= wall[k:]
         masks.append(near & (lab >= CEILING))
-    views = []  # per photo: reference pixels, their rays, their grey values
-    for g, lab, mask, K, t, q in zip(greys, labels, masks, Ks, translations, rotations,
-                                     strict=True):
-        lab = np.asarray(lab)
-        h, w = lab.shape
+    views = []  # per photo: its reference pixels' rays and grey values, its offset term
+    for g, mask, K, t, q in zip(greys, masks, Ks, translations, rotations, strict=True):
+        h, w = mask.shape
         vv, uu = np.mgrid[1:h - 1:step, 1:w - 1:step]
         uv = np.stack([uu.ravel(), vv.ravel()], axis=1).astype(np.float64)
         t = np.asarray(t, dtype=np.float64)
@@ -143,25 +141,27 @@ def wall_sweep(
             & mask[uv[:, 1].astype(int), uv[:, 0].astype(int)]
         if floor_y is not None:
             ok &= pts[:, 1] > floor_y + min_height
-        views.append((uv[ok], dirs[ok], g[uv[ok, 1].astype(int), uv[ok, 0].astype(int)],
+        views.append((dirs[ok], g[uv[ok, 1].astype(int), uv[ok, 0].astype(int)],
                       o_m[axis], d_m[ok, axis]))
     total = np.zeros(len(offsets))
     count = np.zeros(len(offsets))
     pairs = 0
     for a in range(n):
-        _uv_a, dirs_a, val_a, o_a, d_a = views[a]
+        dirs_a, val_a, o_a, d_a = views[a]
         if len(val_a) < min_pixels:
             continue
         t_a = np.asarray(translations[a], dtype=np.float64)
+        # A's reference pixels lifted onto every candidate plane, (M, N, 3): once per photo
+        pts_a = t_a + ((offsets[:, None] - o_a) / d_a)[..., None] * dirs_a
         for b in range(n):
-            if b == a or len(views[b][2]) < min_pixels:
+            if b == a or len(views[b][1]) < min_pixels:
                 continue
             mask_b = masks[b]
             h, w = mask_b.shape
+            uv_all, z_all = world_to_pixel(pts_a, Ks[b], translations[b], rotations[b])
             sc = np.full(len(offsets), np.nan)
-            for i, f in enumerate(offsets):
-                pts = t_a[None] + ((f - o_a) / d_a)[:, None] * dirs_a
-                uv_b, z_b = world_to_pixel(pts, Ks[b], translations[b], rotations[b])
+            for i in range(len(offsets)):
+                uv_b, z_b = uv_all[i], z_all[i]
                 ok = ((z_b > 0.3) & (uv_b[:, 0] > 0) & (uv_b[:, 0] < w - 1)
                       & (uv_b[:, 1] > 0) & (uv_b[:, 1] < h - 1))  # fmt: skip
                 if ok.sum() < min_pixels:

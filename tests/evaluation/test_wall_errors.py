@@ -8,13 +8,9 @@ import pytest
 
 from griha.evaluation.walls import pose_frame_error, side_errors, truth_in_pose_frame
 from griha.geometry.camera import matrix_to_quat, quat_from_yaw_pitch_roll, quat_to_matrix
+from griha.synth.poses import rot_y
 
 from _helpers import REPO_ROOT, load_script
-
-
-def _ry(a):
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
 
 
 def test_a_group_turned_and_shifted_gives_back_its_turn_and_shift():
@@ -24,7 +20,7 @@ def test_a_group_turned_and_shifted_gives_back_its_turn_and_shift():
     rng = np.random.default_rng(0)
     true_t = rng.uniform(-3, 3, (3, 3))
     true_q = [quat_from_yaw_pitch_roll(*rng.uniform(-0.5, 0.5, 3)) for _ in range(3)]
-    turn, shift = _ry(0.05), np.array([0.3, 0.02, -0.4])
+    turn, shift = rot_y(0.05), np.array([0.3, 0.02, -0.4])
     t = true_t @ turn.T + shift
     q = [matrix_to_quat(turn @ quat_to_matrix(qi)) for qi in true_q]
     yaw, s = pose_frame_error(t, q, true_t, true_q)
