@@ -123,10 +123,18 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--save-json", type=Path, default=None,
                     help="folder for the COCO ground truth and detections JSON")
     ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--img-size", type=int, default=None,
+                    help="letterbox side to run at (a multiple of 32; default: the weights')")
+    ap.add_argument("--flip", action="store_true",
+                    help="test-time augmentation: also the mirrored photo, NMS over both")
     args = ap.parse_args(argv)
     torch.set_num_threads(args.threads)
 
-    predictor = DoorPredictor.from_weights(args.weights)
+    try:
+        predictor = DoorPredictor.from_weights(args.weights, img_size=args.img_size,
+                                               flip=args.flip)  # fmt: skip
+    except ValueError as exc:
+        ap.error(str(exc))
     if args.captures is not None:
         samples = load_capture_doors(args.captures, args.split, args.val_fraction)
         data = f"captures {args.captures} ({args.split})"
@@ -146,7 +154,8 @@ def main(argv: list[str] | None = None) -> int:
         "weights_commit": predictor.meta.get("commit", "unknown"), "data": data,
         "images": len(samples), "boxes": len(gt["annotations"]),
         "door_boxes": sum(a["category_id"] == 1 for a in gt["annotations"]),
-        "img_size": predictor.img_size, "seconds": round(time.time() - t0, 1),
+        "img_size": predictor.img_size, "flip": predictor.flip,
+        "seconds": round(time.time() - t0, 1),
     }  # fmt: skip
     csv_path, md_path = write_tables(metrics, info, name, args.out)
     if args.save_json:

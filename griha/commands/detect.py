@@ -28,6 +28,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--classes", default="door",
                         help="comma-separated class names to keep, or 'all' (default: door)")
     parser.add_argument("--batch-size", type=int, default=8, help="images per forward pass")
+    parser.add_argument("--flip", action="store_true",
+                        help="test-time augmentation: also detect in the mirrored photo and "
+                             "keep the NMS of both (twice the network's work)")  # fmt: skip
 
 
 def _expand(paths: list[Path]) -> list[Path]:
@@ -69,7 +72,8 @@ def run(args: argparse.Namespace) -> int:
                       file=sys.stderr)  # fmt: skip
                 return 2
     try:
-        predictor = DoorPredictor.from_weights(args.weights, batch_size=args.batch_size)
+        predictor = DoorPredictor.from_weights(args.weights, batch_size=args.batch_size,
+                                               flip=args.flip)  # fmt: skip
     except ModelUnavailableError as exc:
         print(f"griha detect: {exc}", file=sys.stderr)
         return 2

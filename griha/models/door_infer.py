@@ -22,7 +22,7 @@ from torch import nn
 
 from griha.data.doors import CLASS_NAMES, letterbox
 from griha.models import ModelUnavailableError, default_weights
-from griha.models.nets.yolo import YoloAF, YOLOv1
+from griha.models.nets.yolo import YoloAF, YOLOv1, decode_detections
 
 __all__ = ["DoorPredictor", "export_weights", "WEIGHTS_FORMAT", "DEFAULT_WEIGHTS_NAME"]
 
@@ -73,20 +73,39 @@ class DoorPredictor:
         class_names: class names by id.
         batch_size: images per forward pass.
         nms_iou: class-wise NMS IoU.
+        flip: test-time augmentation: also run each photo mirrored left-right and take the
+            class-wise NMS over both runs' dense predictions together (the mirrored boxes
+            mirrored back). Doubles the network's work.
     """
 
     def __init__(self, net: nn.Module, img_size: int, class_names: Sequence[str] = CLASS_NAMES,
                  batch_size: int = 8, nms_iou: float = 0.6,
-                 device: str | torch.device = "cpu"):  # fmt: skip
+                 device: str | torch.device = "cpu", flip: bool = False):  # fmt: skip
         self.device = torch.device(device)
         self.net = net.eval().float().to(self.device)
         self.img_size, self.class_names = int(img_size), list(class_names)
-        self.batch_size, self.nms_iou = batch_size, nms_iou
+        if self.img_size <= 0 or (isinstance(net, YoloAF) and self.img_size % 32):
+            raise ValueError(f"door detector input side must be a positive multiple of 32 for "
+                             f"{type(net).__name__}, got {img_size}")  # fmt: skip
+        if isinstance(net, YOLOv1) and self.img_size != net.img_size:
+            raise ValueError(f"YOLOv1 runs at its own input side {net.img_size} only, "
+                             f"got {img_size}")  # fmt: skip
+        if flip and not hasattr(net, "boxes_scores"):
+            raise ValueError(f"flip needs a net with dense outputs (boxes_scores); "
+                             f"{type(net).__name__} has none")  # fmt: skip
+        self.batch_size, self.nms_iou, self.flip = batch_size, nms_iou, bool(flip)
         self.meta: dict[str, Any] = {}
 
     @classmethod
-    def from_weights(cls, path: str | Path | None = None, **kwargs: Any) -> DoorPredictor:
+    def from_weights(cls, path: str | Path | None = None, img_size: int | None = None,
+                     **kwargs: Any) -> DoorPredictor:  # fmt: skip
         """Load a weights file (default: the bundled ``data/weights/door.pt``).
+
+        Args:
+            path: weights file.
+            img_size: letterbox side to run at instead of the file's (a multiple of 32; the
+                anchor-free net runs at any such side).
+            kwargs: the constructor's other arguments (``flip``, ``batch_size``, ...).
 
         Raises:
             ModelUnavailableError: when the file is missing or is not a door weights file.
@@ -105,7 +124,8 @@ class DoorPredictor:
         net = _NETS[data["net"]](**data["net_kwargs"])
         net.load_state_dict({k: v.float() if v.dtype.is_floating_point else v
                              for k, v in data["state_dict"].items()})  # fmt: skip
-        pred = cls(net, data["img_size"], data.get("class_names", CLASS_NAMES), **kwargs)
+        side = data["img_size"] if img_size is None else img_size
+        pred = cls(net, side, data.get("class_names", CLASS_NAMES), **kwargs)
         pred.meta = data.get("meta", {})
         return pred
 
@@ -145,8 +165,7 @@ class DoorPredictor:
                 boxed, lb = letterbox(img, self.img_size)
                 tensors.append(torch.from_numpy(boxed).permute(2, 0, 1).float() / 255.0)
                 params.append((lb, img.shape[1], img.shape[0]))
-            dets = self.net.decode(self.net(torch.stack(tensors).to(self.device)), score_threshold,
-                                   self.nms_iou, max_det)  # fmt: skip
+            dets = self._detect(torch.stack(tensors).to(self.device), score_threshold, max_det)
             for det, ((scale, px, py), w, h) in zip(dets, params, strict=True):
                 boxes = (det["boxes"].cpu().numpy().astype(np.float64) - [px, py, px, py]) / scale
                 boxes = np.clip(boxes, 0, [w, h, w, h])
@@ -160,3 +179,16 @@ class DoorPredictor:
                                 "class": name})  # fmt: skip
                 results.append(out)
         return results
+
+    def _detect(self, x: torch.Tensor, score_threshold: float, max_det: int) -> list[dict]:
+        """Decoded detections of a batch, with the mirrored run when ``flip`` is on."""
+        if not self.flip:
+            return self.net.decode(self.net(x), score_threshold, self.nms_iou, max_det)
+        boxes, scores = self.net.boxes_scores(self.net(x))
+        fboxes, fscores = self.net.boxes_scores(self.net(torch.flip(x, dims=[-1])))
+        side = float(x.shape[-1])
+        fboxes = torch.stack([side - fboxes[..., 2], fboxes[..., 1],
+                              side - fboxes[..., 0], fboxes[..., 3]], -1)  # fmt: skip
+        return decode_detections(torch.cat([boxes, fboxes], 1), torch.cat([scores, fscores], 1),
+                                 score_threshold, self.nms_iou, max_det, pre_nms=2000,
+                                 img_size=side)  # fmt: skip

@@ -41,6 +41,38 @@ def test_boxes_map_back_to_the_input_image():
         pred.predict([np.zeros((60, 80), np.uint8)])
 
 
+class DenseFixedNet(FixedBoxNet):
+    """FixedBoxNet with dense outputs, whatever the input: the mirrored run sees the same box."""
+
+    def boxes_scores(self, out):
+        return out
+
+
+def test_flip_adds_the_mirrored_runs_boxes():
+    pred = DoorPredictor(DenseFixedNet(), img_size=64, class_names=["door", "handle"], flip=True)
+    # the mirrored run's [0, 8, 32, 40] is [32, 8, 64, 40] of the input (IoU 0 with the first),
+    # which is [40, 0, 80, 40] of the 80x60 photo (scale 0.8, pad (0, 8))
+    out = pred.predict([np.zeros((60, 80, 3), np.uint8)], score_threshold=0.5)[0]
+    assert sorted(d["box"] for d in out) == [pytest.approx([0.0, 0.0, 40.0, 40.0]),
+                                             pytest.approx([40.0, 0.0, 80.0, 40.0])]
+    with pytest.raises(ValueError, match="FixedBoxNet has none"):
+        DoorPredictor(FixedBoxNet(), img_size=64, flip=True)
+
+
+def test_flip_is_symmetric_and_sizes_are_checked(weights):
+    pred = DoorPredictor.from_weights(weights, flip=True)
+    img = np.random.default_rng(0).integers(0, 255, (64, 64, 3), dtype=np.uint8)
+    a = pred.predict([img], score_threshold=0.0, max_det=20)[0]
+    b = pred.predict([img[:, ::-1].copy()], score_threshold=0.0, max_det=20)[0]
+    mirrored = sorted([64.0 - d["box"][2], d["box"][1], 64.0 - d["box"][0], d["box"][3]]
+                      for d in b)
+    assert len(a) == len(b) == 20
+    np.testing.assert_allclose(sorted(d["box"] for d in a), mirrored, atol=1e-3)
+    assert DoorPredictor.from_weights(weights, img_size=96).img_size == 96
+    with pytest.raises(ValueError, match="multiple of 32 for YoloAF, got 100"):
+        DoorPredictor.from_weights(weights, img_size=100)
+
+
 @pytest.fixture
 def weights(tmp_path):
     torch.manual_seed(0)
@@ -82,6 +114,11 @@ def test_detect_command(tmp_path, weights):
     for b in record["boxes"]:
         assert set(b) == {"box", "class", "score"} and len(b["box"]) == 4
     assert Image.open(out / "photo.png").size == (64, 48)
+    flipped = tmp_path / "flipped"
+    assert cli_main(["detect", str(img), "--out", str(flipped), "--weights", str(weights),
+                     "--score-threshold", "0.0", "--classes", "all", "--flip"]) == 0
+    boxes = json.loads((flipped / "photo.json").read_text())["boxes"]
+    assert boxes and all(len(b["box"]) == 4 for b in boxes)  # the mirroring: tests above
     assert cli_main(["detect", str(tmp_path / "missing.png"), "--out", str(out),
                      "--weights", str(weights)]) == 2
     assert cli_main(["detect", str(img), "--out", str(out),

@@ -277,7 +277,11 @@ class YoloAF(nn.Module):
         p, d = out["points"][None], out["reg"]
         return torch.cat([p - d[..., :2], p + d[..., 2:]], -1)
 
+    def boxes_scores(self, out: dict[str, Tensor]) -> tuple[Tensor, Tensor]:
+        """Dense boxes (B, N, 4) xyxy input pixels and class scores (B, N, C) in [0, 1]."""
+        return self.boxes_from(out), out["cls"].sigmoid()
+
     def decode(self, out, score_threshold=0.05, iou_threshold=0.6, max_det=100):
         """Boxes per image, see :func:`decode_detections`."""
-        return decode_detections(self.boxes_from(out), out["cls"].sigmoid(), score_threshold,
-                                 iou_threshold, max_det, img_size=out["img_size"])  # fmt: skip
+        return decode_detections(*self.boxes_scores(out), score_threshold, iou_threshold,
+                                 max_det, img_size=out["img_size"])  # fmt: skip
