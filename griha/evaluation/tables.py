@@ -335,7 +335,7 @@ def render_all(results_dir: str | Path, commit: str) -> str:
     parts.append(dev or "_not run yet_")
 
     t4 = _csv_table(results / "door_doordetect_val.csv",
-                    ["images", "boxes", "door_boxes", "img_size", "AP", "AP50", "AP75",
+                    ["images", "boxes", "door_boxes", "img_size", "flip", "AP", "AP50", "AP75",
                      "AP50/door", "AP50/handle", "AP50/cabinet door", "AP50/refrigerator door"])
     parts.append("\n### Door detection (DoorDetect val split)\n")
     parts.append("Command: `python eval/door.py --name doordetect_val` (writes "
