@@ -78,6 +78,16 @@ def test_anchor_free_assignment_hand_worked():
     pos1 = out["points"][owner == 1]
     assert pos1.tolist() == [[44.0, 44.0]]
     assert (owner >= 0).sum() == 10
+    # min_positives=4: the 2 px box (centre 42, 42) also takes the next nearest stride-8 points
+    # (36, 44) and (44, 36) (40 px^2 away) and (36, 36) (72 px^2); the 24 px box keeps its 9
+    owner4 = AnchorFreeLoss(radius=2.5, min_positives=4).assign(
+        out["points"], out["strides"],
+        torch.tensor([[0.0, 0.0, 24.0, 24.0], [41.0, 41.0, 43.0, 43.0]]))
+    assert sorted(out["points"][owner4 == 1].tolist()) == [[36.0, 36.0], [36.0, 44.0],
+                                                           [44.0, 36.0], [44.0, 44.0]]
+    assert (owner4 == 0).sum() == 9
+    with pytest.raises(ValueError, match="min_positives must be at least 1"):
+        AnchorFreeLoss(min_positives=0)
 
 
 def test_anchor_free_loss_trains_down():

@@ -120,6 +120,11 @@ class AnchorFreeLoss(nn.Module):
         radius: centre-sampling radius in strides.
         box_weight: weight of the GIoU term.
         beta: focusing exponent of the quality focal loss.
+        min_positives: an object with fewer positives than this (one smaller than the finest
+            grid gets one or none) also takes its nearest free points of the finest level,
+            up to this many, even outside its box (their boxes can only contain them, so
+            the quality target of such a point stays below 1). 1: only an object with none
+            takes its nearest point.
     """
 
     def __init__(
@@ -130,6 +135,7 @@ class AnchorFreeLoss(nn.Module):
         radius: float = 2.5,
         box_weight: float = 2.0,
         beta: float = 2.0,
+        min_positives: int = 1,
     ):
         super().__init__()
         if len(size_ranges) != len(strides):
@@ -137,6 +143,9 @@ class AnchorFreeLoss(nn.Module):
         self.num_classes, self.strides = num_classes, tuple(strides)
         self.size_ranges = tuple(tuple(float(v) for v in r) for r in size_ranges)
         self.radius, self.box_weight, self.beta = radius, box_weight, beta
+        if int(min_positives) < 1:
+            raise ValueError(f"min_positives must be at least 1, got {min_positives}")
+        self.min_positives = int(min_positives)
 
     @torch.no_grad()
     def assign(self, points: Tensor, strides: Tensor, boxes: Tensor) -> Tensor:
@@ -170,15 +179,23 @@ class AnchorFreeLoss(nn.Module):
         area = torch.where(pos, area, torch.full_like(area, float("inf")))
         best_area, owner = area.min(1)
         owner[~torch.isfinite(best_area)] = -1
-        # an object without positives (smaller than the grid) takes its nearest finest point
-        has = torch.zeros(boxes.shape[0], dtype=torch.bool, device=points.device)
-        has[owner[owner >= 0]] = True
+        # an object with too few positives (smaller than the grid) takes its nearest finest
+        # points that no object owns, up to min_positives (1: only an object with none)
+        count = torch.bincount(owner[owner >= 0], minlength=boxes.shape[0])
         finest = torch.nonzero(strides == self.strides[0]).squeeze(1)
-        for k in torch.nonzero(~has).squeeze(1).tolist():
+        for k in torch.nonzero(count < self.min_positives).squeeze(1).tolist():
             d = ((points[finest] - centre[k]) ** 2).sum(1)
-            j = finest[d.argmin()]
-            if owner[j] < 0:
-                owner[j] = k
+            if self.min_positives == 1:
+                j = finest[d.argmin()]
+                if owner[j] < 0:
+                    owner[j] = k
+                continue
+            for j in finest[d.argsort()[: self.min_positives]].tolist():
+                if count[k] >= self.min_positives:
+                    break
+                if owner[j] < 0:
+                    owner[j] = k
+                    count[k] += 1
         return owner
 
     def forward(self, out: dict[str, Tensor], boxes: list[Tensor], labels: list[Tensor]):
