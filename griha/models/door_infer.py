@@ -189,6 +189,7 @@ class DoorPredictor:
         side = float(x.shape[-1])
         fboxes = torch.stack([side - fboxes[..., 2], fboxes[..., 1],
                               side - fboxes[..., 0], fboxes[..., 3]], -1)  # fmt: skip
+        # two runs' candidates: twice decode_detections' default pre-NMS budget of 1000
         return decode_detections(torch.cat([boxes, fboxes], 1), torch.cat([scores, fscores], 1),
                                  score_threshold, self.nms_iou, max_det, pre_nms=2000,
                                  img_size=side)  # fmt: skip

@@ -121,10 +121,10 @@ class AnchorFreeLoss(nn.Module):
         box_weight: weight of the GIoU term.
         beta: focusing exponent of the quality focal loss.
         min_positives: an object with fewer positives than this (one smaller than the finest
-            grid gets one or none) also takes its nearest free points of the finest level,
-            up to this many, even outside its box (their boxes can only contain them, so
-            the quality target of such a point stays below 1). 1: only an object with none
-            takes its nearest point.
+            grid gets one or none) also takes those of its ``min_positives`` nearest points of
+            the finest level that no object owns, until it has this many, even outside its
+            box (their boxes can only contain them, so the quality target of such a point
+            stays below 1). 1: only an object with none takes its nearest point.
     """
 
     def __init__(
@@ -185,12 +185,7 @@ class AnchorFreeLoss(nn.Module):
         finest = torch.nonzero(strides == self.strides[0]).squeeze(1)
         for k in torch.nonzero(count < self.min_positives).squeeze(1).tolist():
             d = ((points[finest] - centre[k]) ** 2).sum(1)
-            if self.min_positives == 1:
-                j = finest[d.argmin()]
-                if owner[j] < 0:
-                    owner[j] = k
-                continue
-            for j in finest[d.argsort()[: self.min_positives]].tolist():
+            for j in finest[d.argsort(stable=True)[: self.min_positives]].tolist():
                 if count[k] >= self.min_positives:
                     break
                 if owner[j] < 0:
