@@ -6,7 +6,7 @@ callbacks), never read Hydra's global state.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -59,11 +59,16 @@ def best_checkpoint(callbacks: Iterable[Any]) -> str:
                  and c.best_model_path), "")  # fmt: skip
 
 
-def load_net_weights(net: Any, path: str | Path, adapt: Any = None) -> Any:
+def load_net_weights(
+    net: Any, path: str | Path, adapt: Any = None, missing_ok: Sequence[str] = ()
+) -> Any:
     """Load a Lightning checkpoint (``net.*`` keys) or an exported weights file into ``net``.
 
     ``adapt``: optional ``(state_dict, net) -> state_dict`` applied before loading (e.g.
     :func:`griha.models.nets.layoutnet.pad_input_channels`).
+    ``missing_ok``: key prefixes of ``net`` that the file may lack; they keep their
+    initialisation (a module grafted onto trained weights, e.g. ``YoloAF``'s ``"fine."``).
+    Every other key must match, in name and shape.
 
     Returns the loaded file's contents (a checkpoint's ``epoch``, ``global_step``, ...).
     """
@@ -79,6 +84,15 @@ def load_net_weights(net: Any, path: str | Path, adapt: Any = None) -> Any:
     state = {k: v.float() if v.is_floating_point() else v for k, v in state.items()}
     if adapt is not None:
         state = adapt(state, net)
+    if missing_ok:
+        prefixes = tuple(missing_ok)
+        own = net.state_dict()
+        grafted = [k for k in own if k.startswith(prefixes) and k not in state]
+        if grafted and len(grafted) == sum(k.startswith(prefixes) for k in own):
+            state = {**state, **{k: own[k] for k in grafted}}
+        elif grafted:
+            raise ValueError(f"init_weights: {path} has only some of the keys under "
+                             f"{list(prefixes)}; missing {grafted[:3]}")  # fmt: skip
     try:
         net.load_state_dict(state)
     except RuntimeError as exc:

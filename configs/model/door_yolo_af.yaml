@@ -7,6 +7,8 @@ net:
   neck_channels: 64
   depth: [1, 2, 2, 1]
   img_size: ${data.img_size}
+  fine_level: false      # true: a stride-4 level too (give the loss strides [4, 8, 16, 32])
+  fine_channels: 32
 loss:
   _target_: griha.models.losses.yolo.AnchorFreeLoss
   num_classes: 4
@@ -28,3 +30,4 @@ log_images: 4
 curve_csv: ${paths.output_dir}/curve.csv
 time_budget_s: null   # see DoorDetectionModule: wall-time-aware cosine for shared machines
 init_weights: null    # a checkpoint or exported weights file to start from
+init_missing_ok: []   # key prefixes init_weights may lack (grafted modules, e.g. ["fine."])

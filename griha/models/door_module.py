@@ -176,6 +176,8 @@ class DoorDetectionModule(L.LightningModule):
             schedule depend on wall time, so such runs are not bit-reproducible.
         init_weights: a checkpoint or exported weights file (``data/weights/door.pt``) to
             start from (continued training, fine-tuning).
+        init_missing_ok: key prefixes the ``init_weights`` file may lack (modules grafted onto
+            it keep their initialisation; ``["fine."]`` for YoloAF's stride-4 level).
     """
 
     def __init__(
@@ -193,12 +195,19 @@ class DoorDetectionModule(L.LightningModule):
         curve_csv: str | None = None,
         time_budget_s: float | None = None,
         init_weights: str | None = None,
+        init_missing_ok: Sequence[str] = (),
     ):
         super().__init__()
         self.save_hyperparameters(ignore=["net", "loss", "optimizer"])
         self.net, self.loss, self.optimizer_factory = net, loss, optimizer
+        net_strides = tuple(getattr(net, "strides", ()))
+        loss_strides = tuple(getattr(loss, "strides", net_strides))
+        if net_strides and net_strides != loss_strides:
+            raise ValueError(f"model.loss.strides {list(loss_strides)} do not match the net's "
+                             f"levels {list(net_strides)} (model.net.fine_level adds stride 4; "
+                             "give the loss one size range per stride)")  # fmt: skip
         if init_weights:  # continued training / fine-tuning (before the EMA copy is made)
-            load_net_weights(self.net, init_weights)
+            load_net_weights(self.net, init_weights, missing_ok=tuple(init_missing_ok))
         self.ema_net = copy.deepcopy(net).eval() if ema_decay > 0 else None
         if self.ema_net is not None:
             for p in self.ema_net.parameters():

@@ -13,7 +13,8 @@ into boxes: per image a dict with ``boxes`` (K, 4) xyxy in input pixels, ``score
   box sides, FCOS/YOLOX style). Every feature-map point inside the centre of an object is a
   positive, so each object trains many predictions per step; from scratch on ~900 images this
   converges much faster than YOLOv1's one-cell-per-object rule, and the stride-8 level keeps
-  small objects (handles) that a 7x7 grid cannot separate.
+  small objects (handles) that a 7x7 grid cannot separate. ``fine_level=True`` adds a stride-4
+  level for objects under the stride-8 grid.
 """
 
 from __future__ import annotations
@@ -183,7 +184,7 @@ class _Res(nn.Module):
 
 
 class YoloAF(nn.Module):
-    """CPU-sized anchor-free YOLO-style detector (strides 8, 16, 32).
+    """CPU-sized anchor-free YOLO-style detector (strides 8, 16, 32; optionally 4 too).
 
     Args:
         num_classes: C.
@@ -191,6 +192,11 @@ class YoloAF(nn.Module):
         neck_channels: FPN and head channels (before ``width``).
         depth: residual blocks per stage for the last four stages.
         img_size: the training/inference input side (any multiple of 32 works).
+        fine_level: add a stride-4 level (strides 4, 8, 16, 32) for objects under the stride-8
+            grid (DoorDetect's handles are ~8 px at 320 px). Its modules live under ``fine``
+            so that a file without them loads into the other levels
+            (:func:`griha.training.load_net_weights` with ``missing_ok=("fine.",)``).
+        fine_channels: channels of the stride-4 level's neck and head (before ``width``).
 
     Output of :meth:`forward`: dict ``cls`` (B, N, C) logits, ``reg`` (B, N, 4) distances in
     pixels from each point to the box's left, top, right, bottom; ``points`` (N, 2) pixel
@@ -207,9 +213,12 @@ class YoloAF(nn.Module):
         depth: tuple[int, ...] = (1, 2, 2, 1),
         img_size: int = 320,
         prior_prob: float = 0.01,
+        fine_level: bool = False,
+        fine_channels: int = 32,
     ):
         super().__init__()
         self.num_classes, self.img_size = num_classes, img_size
+        self.strides = (4, *YoloAF.strides) if fine_level else YoloAF.strides
         ch = [max(8, int(round(c * width))) for c in (16, 32, 64, 128, 256)]
         nc = max(8, int(round(neck_channels * width)))
         self.stem = _ConvBN(3, ch[0], 3, 2)
@@ -220,18 +229,27 @@ class YoloAF(nn.Module):
         self.stages = nn.ModuleList(stages)
         self.lateral = nn.ModuleList([_ConvBN(c, nc, 1) for c in ch[2:]])
         self.smooth = nn.ModuleList([_ConvBN(nc, nc, 3) for _ in ch[2:]])
-        self.heads = nn.ModuleList()
-        for _ in self.strides:
-            tower = nn.Sequential(_ConvBN(nc, nc, 3), _ConvBN(nc, nc, 3))
-            self.heads.append(nn.ModuleDict({
-                "tower": tower, "cls": nn.Conv2d(nc, num_classes, 1), "reg": nn.Conv2d(nc, 4, 1),
-            }))  # fmt: skip
+        self.heads = nn.ModuleList([self._head(nc, num_classes) for _ in YoloAF.strides])
+        heads = list(self.heads)
+        if fine_level:  # stride 4: stage 0's map plus the stride-8 map, top-down
+            nf = max(8, int(round(fine_channels * width)))
+            self.fine = nn.ModuleDict({
+                "lateral": _ConvBN(ch[1], nf, 1), "reduce": _ConvBN(nc, nf, 1),
+                "smooth": _ConvBN(nf, nf, 3), "head": self._head(nf, num_classes),
+            })  # fmt: skip
+            heads.append(self.fine["head"])
         bias = -math.log((1 - prior_prob) / prior_prob)
-        for h in self.heads:
+        for h in heads:
             nn.init.constant_(h["cls"].bias, bias)
             nn.init.zeros_(h["reg"].weight)
             nn.init.constant_(h["reg"].bias, math.log(2.0))
         self._grid_cache: dict = {}
+
+    @staticmethod
+    def _head(c: int, num_classes: int) -> nn.ModuleDict:
+        tower = nn.Sequential(_ConvBN(c, c, 3), _ConvBN(c, c, 3))
+        return nn.ModuleDict({"tower": tower, "cls": nn.Conv2d(c, num_classes, 1),
+                              "reg": nn.Conv2d(c, 4, 1)})  # fmt: skip
 
     def _points(self, shapes, device):
         key = (tuple(shapes), str(device))
@@ -252,16 +270,22 @@ class YoloAF(nn.Module):
             raise ValueError(f"YoloAF needs an input side divisible by 32, got {tuple(x.shape)}")
         feats = []
         y = self.stem(x)
-        for i, stage in enumerate(self.stages):
+        for stage in self.stages:
             y = stage(y)
-            if i >= 1:
-                feats.append(y)
-        lat = [lat(f) for lat, f in zip(self.lateral, feats, strict=True)]
+            feats.append(y)
+        lat = [lat(f) for lat, f in zip(self.lateral, feats[1:], strict=True)]
         for i in (1, 0):  # top-down pathway
             lat[i] = lat[i] + F.interpolate(lat[i + 1], size=lat[i].shape[-2:], mode="nearest")
         pyramid = [sm(p) for sm, p in zip(self.smooth, lat, strict=True)]
+        heads = list(self.heads)
+        if hasattr(self, "fine"):  # finest level first, as ``strides``
+            f = self.fine
+            p4 = f["lateral"](feats[0])
+            p4 = p4 + F.interpolate(f["reduce"](lat[0]), size=p4.shape[-2:], mode="nearest")
+            pyramid.insert(0, f["smooth"](p4))
+            heads.insert(0, f["head"])
         cls_out, reg_out, shapes = [], [], []
-        for head, p, s in zip(self.heads, pyramid, self.strides, strict=True):
+        for head, p, s in zip(heads, pyramid, self.strides, strict=True):
             t = head["tower"](p)
             cls_out.append(head["cls"](t).flatten(2).transpose(1, 2))
             reg = head["reg"](t).flatten(2).transpose(1, 2)
