@@ -93,6 +93,16 @@ def test_weights_round_trip_fp16(weights):
     torch.testing.assert_close(pred.net(x)["cls"], ref.eval()(x)["cls"])
 
 
+def test_fine_level_weights_round_trip(tmp_path):
+    torch.manual_seed(0)
+    kwargs = {"num_classes": 4, "width": 0.25, "img_size": 64, "fine_level": True}
+    path = export_weights(YoloAF(**kwargs).eval(), tmp_path / "door.pt", kwargs, 64)
+    pred = DoorPredictor.from_weights(path)
+    assert pred.net.strides == (4, 8, 16, 32)
+    dets = pred.predict([np.zeros((48, 64, 3), np.uint8)], score_threshold=0.0)
+    assert len(dets) == 1
+
+
 def test_missing_or_bad_weights(tmp_path):
     with pytest.raises(ModelUnavailableError, match="not found"):
         DoorPredictor.from_weights(tmp_path / "nope.pt")

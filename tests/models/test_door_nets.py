@@ -115,3 +115,59 @@ def test_decode_classwise_nms():
     # class 0: box 0 suppresses box 1; class 1: box 1 and box 2 (no overlap); 0.01 dropped
     got = sorted(zip(det["labels"].tolist(), det["scores"].tolist(), strict=True))
     assert got == [(0, pytest.approx(0.9)), (1, pytest.approx(0.3)), (1, pytest.approx(0.7))]
+
+
+def test_yolo_af_fine_level_points_and_assignment_hand_worked():
+    net = YoloAF(width=0.25, img_size=64, fine_level=True)
+    assert net.strides == (4, 8, 16, 32) and YoloAF().strides == (8, 16, 32)
+    out = net(torch.zeros(1, 3, 64, 64))
+    n4 = 16 * 16
+    assert out["cls"].shape == (1, n4 + 8 * 8 + 4 * 4 + 2 * 2, 4)
+    # finest level first: stride-4 centres at 2, 6, 10, ...
+    assert out["points"][:2].tolist() == [[2.0, 2.0], [6.0, 2.0]]
+    assert (out["strides"][:n4] == 4).all() and out["strides"][n4] == 8
+    loss = AnchorFreeLoss(strides=(4, 8, 16, 32),
+                          size_ranges=((0, 16), (0, 64), (64, 128), (128, 1e8)))
+    # an 8 x 10 px handle at (40, 40)-(48, 50): stride-4 points 42 and 46 in x and y lie
+    # inside (50 is on its edge), reach <= 8 px; the stride-8 point (44, 44) too (reach 6)
+    owner = loss.assign(out["points"], out["strides"], torch.tensor([[40.0, 40.0, 48.0, 50.0]]))
+    pos = out["points"][owner == 0]
+    assert sorted(pos[out["strides"][owner == 0] == 4].tolist()) == [
+        [42.0, 42.0], [42.0, 46.0], [46.0, 42.0], [46.0, 46.0]]
+    assert pos[out["strides"][owner == 0] == 8].tolist() == [[44.0, 44.0]]
+
+
+def test_yolo_af_fine_level_grafts_onto_trained_weights(tmp_path):
+    from griha.training import load_net_weights
+
+    torch.manual_seed(0)
+    old = YoloAF(width=0.25, img_size=64).eval()
+    for p in old.parameters():  # "trained": anything but the initialisation
+        p.data.add_(0.01 * torch.randn_like(p))
+    path = tmp_path / "old.pt"
+    torch.save(old.state_dict(), path)
+    torch.manual_seed(1)
+    new = YoloAF(width=0.25, img_size=64, fine_level=True)
+    fine_before = {k: v.clone() for k, v in new.state_dict().items() if k.startswith("fine.")}
+    with pytest.raises(ValueError, match="does not fit"):
+        load_net_weights(new, path)
+    load_net_weights(new, path, missing_ok=("fine.",))
+    new.eval()
+    x = torch.rand(1, 3, 64, 64)
+    a, b = old(x), new(x)
+    n4 = 16 * 16  # the stride-8/16/32 levels are the old net's, the fine level its own init
+    assert torch.allclose(a["cls"], b["cls"][:, n4:]) and torch.allclose(a["reg"], b["reg"][:, n4:])
+    assert all(torch.equal(new.state_dict()[k], v) for k, v in fine_before.items())
+    # a file with only part of the grafted modules is refused, naming them
+    part = {**old.state_dict(), **{k: v for k, v in fine_before.items() if "lateral" in k}}
+    torch.save(part, path)
+    with pytest.raises(ValueError, match="only some of the keys"):
+        load_net_weights(new, path, missing_ok=("fine.",))
+
+
+def test_door_module_refuses_loss_strides_unlike_the_nets():
+    from griha.models.door_module import DoorDetectionModule
+
+    with pytest.raises(ValueError, match=r"model.loss.strides \[8, 16, 32\] do not match"):
+        DoorDetectionModule(YoloAF(width=0.25, img_size=64, fine_level=True), AnchorFreeLoss(),
+                            torch.optim.AdamW)
