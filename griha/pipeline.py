@@ -111,6 +111,7 @@ __all__ = [
     "observe_frames",
     "line_manhattan_angle",
     "solve_rooms",
+    "select_door_boxes",
     "place_doors",
     "make_plan",
     "Stage1Key",
@@ -187,9 +188,27 @@ class PlanOptions:
         wall_thickness: metres, ``"median"`` (the median gap of all shared walls) or None
             (keep each wall's own thickness, only widen those under 5 cm).
         min_segment_points: boundary points a wall segment needs.
-        door_score: detector boxes below this score are ignored.
+        door_score: detector boxes below this score are ignored. 0.55 (was 0.5; 0.5 is
+            still an option): with ``door_cut_margin=0.01`` on the selection set (20 floors
+            per preset, learned layouts) door precision@30cm 71.2 / 65.4 / 64.4 -> 74.3 /
+            76.0 / 67.3 % (classrooms / offices / labs), recall@30cm 78.8 / 83.4 / 75.2 ->
+            78.8 / 85.3 / 75.2 % (``results/door_precision_select20.md``).
         door_photo_score: a door photo with no box above ``door_score`` keeps its best door
-            box when it scores at least this (the protocol says the photo shows a door).
+            box when it scores at least this (the protocol says the photo shows a door; the
+            detector itself reports no box under 0.25, ``DoorPredictor.predict``).
+        door_corner_score: corner photos' boxes below this score are ignored (None: as
+            ``door_score``); a door photo's boxes keep ``door_score``.
+        door_cut_margin: a door box whose left or right edge lies within this fraction of
+            the image width of the image border (and at least 1.5 pixels) is cut by it: only
+            its other edge is a jamb (floor-plane method). 0.01 (0: 1.5 pixels, as before):
+            the detector's edges miss the border by a few pixels, and such a box, taken as
+            whole, put a second door half a metre beside the real one.
+        door_corner_cut: corner photos' boxes cut by the image's left or right border place
+            doors too (as a jamb, :func:`griha.geometry.doors.merge_doors`); False: ignored.
+        door_frames: whose door boxes place doors: ``"all"`` photos' (default) or only the
+            door photos' (``"door"``; a corner photo's boxes are then ignored).
+        door_merge_radius: metres, views of one room's doors on the same side whose centres
+            are closer than this are one door (:func:`griha.geometry.doors.merge_doors`).
         floor: floor-plane method: ``"calibrate"`` (default) intersects rays with the
             capture's ``floor_y`` and then self-calibrates each room's floor height from its
             photos' disagreement about its walls (no depth needed; removes most of the
@@ -728,8 +747,13 @@ class PlanOptions:
     shared_wall_overlap: float = 0.8
     wall_thickness: float | str | None = None
     min_segment_points: int = 8
-    door_score: float = 0.5
+    door_score: float = 0.55
     door_photo_score: float = 0.05
+    door_corner_score: float | None = None
+    door_corner_cut: bool = True
+    door_cut_margin: float = 0.01
+    door_frames: Literal["all", "door"] = "all"
+    door_merge_radius: float = 0.5
     floor: Literal["calibrate", "capture", "depth"] = "calibrate"
     floor_max_std: float = 0.04
     estimated_floor_std: float = 0.3
@@ -794,6 +818,9 @@ class PlanOptions:
         if isinstance(self.ceiling_quantile, str) and self.ceiling_quantile != "mode":
             raise ValueError("PlanOptions.ceiling_quantile: expected a number in (0, 1) or "
                              f"'mode', got {self.ceiling_quantile!r}")
+        if self.door_frames not in ("all", "door"):
+            raise ValueError("PlanOptions.door_frames: expected 'all' or 'door', got "
+                             f"{self.door_frames!r}")
         for name in ("wall_range_power", "floor_range_power"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
@@ -969,6 +996,7 @@ class Stage1Key(NamedTuple):
     reads_depth: bool
     door_score: float
     door_photo_score: float
+    door_corner_score: float | None
     layout_post: tuple
     weights: tuple
 
@@ -984,7 +1012,7 @@ def stage1_key(method: str, depth: str, layout: str, doors: str, opts: PlanOptio
     opts = opts.resolved(method, layout, depth)
     return Stage1Key(method, depth, layout, doors, opts.upright, opts.use_door_photos,
                      opts.floor == "depth", _checks_depth(method, opts), opts.door_score,
-                     opts.door_photo_score,
+                     opts.door_photo_score, opts.door_corner_score,
                      tuple(getattr(opts, name) for name in _LAYOUT_POST),
                      tuple(sorted((k, str(v)) for k, v in (weights or {}).items())))
 
@@ -1429,14 +1457,7 @@ def load_inputs(
             ]
             if f.id in blank:
                 found = []
-            kept = [b for b in found if b["score"] >= opts.door_score]
-            if not kept and f.kind == "door" and found:
-                # A door photo shows a door by the capture protocol: keep its best box even
-                # when the detector is unsure, as long as it clears a low floor.
-                best = max(found, key=lambda b: b["score"])
-                if best["score"] >= opts.door_photo_score:
-                    kept = [best]
-            boxes[f.id] = kept
+            boxes[f.id] = select_door_boxes(found, f.kind == "door", opts)
     seconds["doors"] = time.perf_counter() - t0
     if floor_y is not None:
         room_floor = {r: room_floor.get(r, floor_y) for r in capture.rooms}
@@ -1444,6 +1465,32 @@ def load_inputs(
                   {"layout": layout, "depth": depth if depths else "unused", "doors": doors},
                   seconds, room_floor, images, warnings=notes, depth_heights=depth_heights,
                   layout_support=layout_support)
+
+
+def select_door_boxes(found: list[dict[str, Any]], door_photo: bool,
+                      opts: PlanOptions) -> list[dict[str, Any]]:
+    """The detector boxes of one photo that place doors: those scoring ``opts.door_score``.
+
+    A corner photo's boxes need ``opts.door_corner_score`` instead where that is set. A door
+    photo shows a door by the capture protocol: when none of its boxes clears
+    ``door_score``, its best box is kept if it scores at least ``opts.door_photo_score``.
+
+    Args:
+        found: the photo's detections, ``{"box": [u0, v0, u1, v1], "score": s}``.
+        door_photo: whether the photo is a door photo (``kind == "door"``).
+        opts: the plan's options.
+
+    Returns:
+        The kept detections, in ``found``'s order.
+    """
+    least = (opts.door_score if door_photo or opts.door_corner_score is None
+             else opts.door_corner_score)
+    kept = [b for b in found if b["score"] >= least]
+    if not kept and door_photo and found:
+        best = max(found, key=lambda b: b["score"])
+        if best["score"] >= opts.door_photo_score:
+            kept = [best]
+    return kept
 
 
 def _camera_heights(capture: Capture, layouts, depths,
@@ -2292,9 +2339,15 @@ def solve_rooms(
 def place_doors(
     capture: Capture, inputs: Inputs, reports: list[RoomReport], method: Method,
     observations: dict[str, FrameObservation] | None = None, theta: float = 0.0,
-    register: bool = True,
+    register: bool = True, merge_radius: float = 0.5, frames: Literal["all", "door"] = "all",
+    corner_cut: bool = True, cut_margin: float = 0.0,
 ) -> list[DoorEstimate]:
     """Stage 4: doors of each solved room from its photos' door boxes.
+
+    ``merge_radius``: see :func:`griha.geometry.doors.merge_doors`; ``frames``: ``"door"``
+    places doors from the door photos' boxes only (``PlanOptions.door_frames``);
+    ``corner_cut=False`` ignores corner photos' boxes cut by the image border
+    (``PlanOptions.door_corner_cut``); ``cut_margin``: ``PlanOptions.door_cut_margin``.
 
     Floor-plane method: each photo's pose is first corrected as the room fit saw it (the
     room's yaw correction) and registered onto the room's fitted walls (see
@@ -2312,6 +2365,8 @@ def place_doors(
     for room, rep in by_room.items():
         ests: list[DoorEstimate] = []
         for f in capture.frames_of(room):
+            if frames == "door" and f.kind != "door":
+                continue
             K, t, q = f.intrinsics.K, f.pose.t, f.pose.q
             o = observations.get(f.id) if observations else None
             if method == "floorplane" and o is not None and inputs.doors.get(f.id):
@@ -2332,12 +2387,13 @@ def place_doors(
                                          frame=f.id, image_size=size)
                 else:
                     e = place_door_rays(det["box"], K, t, q, rep.polygon, frame=f.id,
-                                        image_size=size)
+                                        image_size=size,
+                                        cut_margin=max(1.5, cut_margin * size[0]))
                 if e is None:
                     rep.warnings.append(f"{f.id}: a door box could not be placed on a wall")
-                else:
+                elif corner_cut or f.kind != "corner" or not e.truncated:
                     ests.append(e)
-        for e in merge_doors(ests, rep.polygon):
+        for e in merge_doors(ests, rep.polygon, radius=merge_radius):
             e.room = room  # type: ignore[attr-defined]
             out.append(e)
     return out
@@ -2468,7 +2524,10 @@ def make_plan(
                                            opts.ceiling_refine_guard)
     warnings = pre_warnings + warnings
     door_ests = (place_doors(capture, stage2_inputs, reports, method, obs, theta,
-                             register=opts.register_doors) if doors != "none" else [])
+                             register=opts.register_doors, merge_radius=opts.door_merge_radius,
+                             frames=opts.door_frames, corner_cut=opts.door_corner_cut,
+                             cut_margin=opts.door_cut_margin)
+                 if doors != "none" else [])
     geometry = time.perf_counter() - t_geo
     geometry_cpu = time.process_time() - cpu_geo
     rooms = [Room(id=r.id, polygon=r.polygon) for r in reports if r.polygon is not None]

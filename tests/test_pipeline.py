@@ -909,3 +909,102 @@ def test_shared_wall_resize_defaults_by_layout_source_and_checks_its_values(lsha
               inputs=a.inputs)
     assert calls == [dict(side_sigma=0.2, drift_sigma=0.3, scale_sigma=0.0, thickness=0.12,
                           max_overlap=0.5)]
+
+
+def test_door_box_selection_by_photo_kind_hand_worked():
+    from griha.pipeline import select_door_boxes
+
+    found = [{"box": [0, 0, 5, 5], "score": s} for s in (0.9, 0.55, 0.3)]
+    scores = lambda kept: [b["score"] for b in kept]  # noqa: E731
+    opts = PlanOptions()  # door_score 0.55 for every photo
+    assert scores(select_door_boxes(found, False, opts)) == [0.9, 0.55]
+    assert scores(select_door_boxes(found, True, opts)) == [0.9, 0.55]
+    strict = PlanOptions(door_score=0.6)
+    assert scores(select_door_boxes(found, False, strict)) == [0.9]
+    corner = PlanOptions(door_corner_score=0.6)  # corner photos stricter, door photos as before
+    assert scores(select_door_boxes(found, False, corner)) == [0.9]
+    assert scores(select_door_boxes(found, True, corner)) == [0.9, 0.55]
+    weak = found[2:]  # a door photo keeps its best box above door_photo_score, a corner none
+    assert scores(select_door_boxes(weak, True, opts)) == [0.3]
+    assert select_door_boxes(weak, False, opts) == []
+    assert select_door_boxes(weak, True, PlanOptions(door_photo_score=0.35)) == []
+
+
+def test_door_options_are_checked_and_keyed(square):
+    from griha.pipeline import stage1_key
+
+    with pytest.raises(ValueError, match="door_frames"):
+        PlanOptions(door_frames="corner").resolved("floorplane")
+    # the corner photos' score threshold is read by stage 1 (box selection), stage 4's not
+    base = stage1_key("floorplane", "oracle", "model", "model", PlanOptions())
+    assert stage1_key("floorplane", "oracle", "model", "model",
+                      PlanOptions(door_corner_score=0.7)) != base
+    assert stage1_key("floorplane", "oracle", "model", "model",
+                      PlanOptions(door_merge_radius=1.0, door_frames="door",
+                                  door_corner_cut=False)) == base
+
+
+def test_door_photo_boxes_alone_or_strict_corner_photos_keep_the_door(square, monkeypatch):
+    """Fake detector: every photo's true boxes at 0.9, plus a false box only corner photos get."""
+    import sys
+    import types
+
+    capture = read_capture(square)
+    kinds = {f.id: f.kind for f in capture.frames}
+
+    class FakeDoors:
+        @classmethod
+        def from_weights(cls, path=None):
+            return cls()
+
+        def predict(self, images):
+            return [[{"box": list(b), "score": 0.9, "class": "door"} for b in f.doors]
+                    + ([{"box": [60, 30, 80, 90], "score": 0.6, "class": "door"}]
+                       if kinds[f.id] == "corner" else [])
+                    for f in capture.frames]
+
+    monkeypatch.setitem(sys.modules, "griha.models.door_infer",
+                        types.SimpleNamespace(DoorPredictor=FakeDoors))
+    gt = read_plan(square / "ground_truth.json")
+
+    def doors(**opts):
+        res = make_plan(capture, doors="model", options=PlanOptions(**opts))
+        return res, sorted(tuple(np.round(d.center, 1)) for d in res.plan.doors)
+
+    base, all_doors = doors()
+    assert len(all_doors) > len(gt.doors)  # the false corner-photo boxes add doors
+    for opts in ({"door_frames": "door"}, {"door_corner_score": 0.7}):
+        res, kept = doors(**opts)
+        assert len(kept) == len(gt.doors)
+        assert np.linalg.norm(res.plan.doors[0].center - gt.doors[0].center) < 0.05
+        assert res.plan.room("room").area == base.plan.room("room").area  # rooms first
+
+
+def test_door_defaults_measured_on_the_selection_set_and_the_old_ones_reachable(square,
+                                                                              monkeypatch):
+    """A 0.52 box (a cabinet, say) places a door with the old threshold, not the new one."""
+    import sys
+    import types
+
+    assert (PlanOptions().door_score, PlanOptions().door_cut_margin) == (0.55, 0.01)
+    capture = read_capture(square)
+    corner = next(f for f in capture.frames if f.kind == "corner")
+
+    class FakeDoors:
+        @classmethod
+        def from_weights(cls, path=None):
+            return cls()
+
+        def predict(self, images):
+            return [[{"box": list(b), "score": 0.9, "class": "door"} for b in f.doors]
+                    + ([{"box": [60, 30, 80, 90], "score": 0.52, "class": "door"}]
+                       if f.id == corner.id else [])
+                    for f in capture.frames]
+
+    monkeypatch.setitem(sys.modules, "griha.models.door_infer",
+                        types.SimpleNamespace(DoorPredictor=FakeDoors))
+    new = make_plan(capture, doors="model")
+    old = make_plan(capture, doors="model",
+                    options=PlanOptions(door_score=0.5, door_cut_margin=0.0))
+    gt = read_plan(square / "ground_truth.json")
+    assert len(new.plan.doors) == len(gt.doors) and len(old.plan.doors) > len(gt.doors)

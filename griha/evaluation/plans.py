@@ -22,6 +22,8 @@ __all__ = [
     "BENCH_SEED_BASE",
     "PlanSetting",
     "bench_capture",
+    "door_placement_errors",
+    "door_scores",
     "parse_variant",
     "run_plan_setting",
     "setting_tag",
@@ -161,7 +163,11 @@ def run_plan_setting(setting: PlanSetting, cache_dir: str | Path, progress: bool
         JSON-ready dict: the setting, per-floor scores, mean ``area_mape`` / ``aspect_mape``
         (percent, over floors), ``ms_per_room`` (geometry only), door placement errors, and
         the rooms with more than four true corners (``l_rooms``) with their mean area error
-        (``l_room_area_mape``, percent over those rooms; None without such rooms).
+        (``l_room_area_mape``, percent over those rooms; None without such rooms). Doors
+        (see :func:`door_scores`): recall ``doors_within_15cm`` / ``doors_within_30cm`` (share
+        of true doors), precision ``door_precision_30cm`` (share of placed doors) and the
+        counts ``doors_true`` / ``doors_placed``, pooled over the floors' doors here and per
+        floor in ``floors``.
     """
     from tqdm import tqdm
 
@@ -185,7 +191,7 @@ def run_plan_setting(setting: PlanSetting, cache_dir: str | Path, progress: bool
                            options=options)
         seconds = time.perf_counter() - t0
         score = score_plan(result.plan, gt)
-        door_errors = _door_errors(result.plan, gt)
+        door_errors, placed_errors = door_placement_errors(result.plan, gt)
         corners = {r.id: len(r.polygon) for r in gt.rooms}
         l_errors = [100.0 * rs.area_error for rs in score.rooms if corners.get(rs.id, 4) > 4]
         floors.append({
@@ -193,10 +199,14 @@ def run_plan_setting(setting: PlanSetting, cache_dir: str | Path, progress: bool
             "area_mape": score.area_mape, "aspect_mape": score.aspect_mape,
             "missing": score.missing, "ms_per_room": result.ms_per_room,
             "seconds": seconds, "stage_seconds": result.seconds,
-            "door_errors_m": door_errors, "warnings": len(result.warnings),
-            "l_room_area_errors": l_errors,
+            "door_errors_m": door_errors, "door_placed_errors_m": placed_errors,
+            "doors_true": len(door_errors), "doors_placed": len(placed_errors),
+            "doors_within_30cm": _frac(door_errors, 0.30),
+            "door_precision_30cm": _frac(placed_errors, 0.30),
+            "warnings": len(result.warnings), "l_room_area_errors": l_errors,
         })  # fmt: skip
     door_all = [e for f in floors for e in f["door_errors_m"]]
+    placed_all = [e for f in floors for e in f["door_placed_errors_m"]]
     return {
         "setting": asdict(setting),
         "tag": setting_tag(setting),
@@ -207,6 +217,9 @@ def run_plan_setting(setting: PlanSetting, cache_dir: str | Path, progress: bool
         "missing_rooms": int(sum(len(f["missing"]) for f in floors)),
         "doors_within_15cm": _frac(door_all, 0.15),
         "doors_within_30cm": _frac(door_all, 0.30),
+        "door_precision_30cm": _frac(placed_all, 0.30),
+        "doors_true": len(door_all),
+        "doors_placed": len(placed_all),
         "l_rooms": int(sum(len(f["l_room_area_errors"]) for f in floors)),
         "l_room_area_mape": (float(np.mean([e for f in floors for e in f["l_room_area_errors"]]))
                              if any(f["l_room_area_errors"] for f in floors) else None),
@@ -220,6 +233,24 @@ def _frac(errors: list[float | None], limit: float) -> float | None:
     return float(np.mean([e is not None and e <= limit for e in errors]))
 
 
+def _room_shifts(estimate, truth) -> dict[str, np.ndarray]:
+    """Per room in both plans, the (2,) shift (m) moving the estimated centroid onto the true.
+
+    The room frame in which doors are compared.
+    """
+    from shapely.geometry import Polygon
+
+    true_ids = set(truth.room_ids)
+    return {r.id: (np.asarray(Polygon(truth.room(r.id).polygon).centroid.coords[0])
+                   - np.asarray(Polygon(r.polygon).centroid.coords[0]))
+            for r in estimate.rooms if r.id in true_ids}
+
+
+def _nearest(point, shift, candidates) -> float:
+    return float(min(np.linalg.norm(np.asarray(point) + shift - np.asarray(c))
+                     for c in candidates))
+
+
 def _door_errors(estimate, truth) -> list[float | None]:
     """Per true door, the distance (m) to the nearest estimated door of the same room.
 
@@ -228,22 +259,80 @@ def _door_errors(estimate, truth) -> list[float | None]:
     and aspect do not see either) does not count; placement along and across the wall does.
     None when the room or its doors are missing.
     """
-    from shapely.geometry import Polygon
-
-    est_rooms = {r.id: r for r in estimate.rooms}
+    shifts = _room_shifts(estimate, truth)
     out: list[float | None] = []
     for door in truth.doors:
-        room = est_rooms.get(door.room)
         cands = [d.center for d in estimate.doors if d.room == door.room]
-        if room is None or not cands:
+        if door.room not in shifts or not cands:
             out.append(None)
             continue
-        c_est = np.asarray(Polygon(room.polygon).centroid.coords[0])
-        c_gt = np.asarray(Polygon(truth.room(door.room).polygon).centroid.coords[0])
-        shift = c_gt - c_est
-        out.append(float(min(np.linalg.norm(np.asarray(c) + shift - door.center)
-                             for c in cands)))
+        # the estimated doors move with their room: -shift moves the true door instead
+        out.append(_nearest(door.center, -shifts[door.room], cands))
     return out
+
+
+def _placed_door_errors(estimate, truth) -> list[float | None]:
+    """Per estimated door, the distance (m) to the nearest true door of the same room.
+
+    The same room frame as :func:`_door_errors`. None (unmatched) when the door's room is not
+    in the truth or has no true door.
+    """
+    shifts = _room_shifts(estimate, truth)
+    out: list[float | None] = []
+    for door in estimate.doors:
+        cands = [d.center for d in truth.doors if d.room == door.room]
+        if door.room not in shifts or not cands:
+            out.append(None)
+            continue
+        out.append(_nearest(door.center, shifts[door.room], cands))
+    return out
+
+
+def door_placement_errors(estimate, truth) -> tuple[list[float | None], list[float | None]]:
+    """Door distances both ways, in each room's frame, metres.
+
+    A door belongs to the room given by its ``room`` field: a door in a wall between two
+    rooms is one door per room in the ground truth (the synthetic world lists it from each
+    side) and in the estimate (each room's doors come from its own photos), so it is matched
+    on each side on its own, never across rooms.
+
+    Args:
+        estimate: the estimated :class:`griha.io.Plan`.
+        truth: the ground-truth :class:`griha.io.Plan` (same room ids).
+
+    Returns:
+        ``(recall_errors, precision_errors)``: per true door (in ``truth.doors`` order) the
+        distance to the nearest estimated door of its room, and per estimated door (in
+        ``estimate.doors`` order) the distance to the nearest true door of its room; None
+        where there is nothing to match (:func:`_door_errors`, :func:`_placed_door_errors`).
+    """
+    return _door_errors(estimate, truth), _placed_door_errors(estimate, truth)
+
+
+def door_scores(estimate, truth, limit: float = 0.30) -> dict[str, Any]:
+    """Door recall and precision of one plan.
+
+    Args:
+        estimate: the estimated plan.
+        truth: the ground-truth plan.
+        limit: metres, the distance within which a door counts as found (placed right).
+
+    Returns:
+        ``doors_true``, ``doors_placed`` (counts), ``door_recall`` (share of true doors with
+        an estimated door of their room within ``limit``) and ``door_precision`` (share of
+        estimated doors with a true door of their room within ``limit``); a share is None
+        when there is no door to take it over.
+
+    >>> from griha.io.plan import Door, Plan, Room
+    >>> room = Room("a", np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 3.0], [0.0, 3.0]]))
+    >>> truth = Plan([room], [Door("a", np.array([1.0, 0.0]))])
+    >>> est = Plan([room], [Door("a", np.array([1.1, 0.0])), Door("a", np.array([3.0, 0.0]))])
+    >>> door_scores(est, truth)
+    {'doors_true': 1, 'doors_placed': 2, 'door_recall': 1.0, 'door_precision': 0.5}
+    """
+    recall, precision = door_placement_errors(estimate, truth)
+    return {"doors_true": len(recall), "doors_placed": len(precision),
+            "door_recall": _frac(recall, limit), "door_precision": _frac(precision, limit)}
 
 
 def write_json(path: str | Path, payload: dict[str, Any]) -> Path:

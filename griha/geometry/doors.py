@@ -133,6 +133,7 @@ def _facing_wall(box, K, translation, rotation, polygon):
 def place_door_rays(
     box: ArrayLike, K: ArrayLike, translation: ArrayLike, rotation: ArrayLike,
     polygon: ArrayLike, *, frame: str = "", image_size: tuple[int, int] | None = None,
+    cut_margin: float = 1.5,
 ) -> DoorEstimate | None:
     """Floor-plane door placement: intersect the box edges' rays with the wall they face.
 
@@ -149,6 +150,8 @@ def place_door_rays(
         polygon: (N, 2) room polygon, plan metres.
         frame: frame id recorded in the estimate.
         image_size: ``(width, height)`` to flag boxes cut by the image border.
+        cut_margin: pixels, a box edge this close to the left or right image border counts
+            as cut by it (only the other jamb is seen).
 
     Returns:
         The :class:`DoorEstimate`, or None when the rays miss the room's walls.
@@ -171,7 +174,8 @@ def place_door_rays(
         jambs.append(a + t * wall_dir)
     center = 0.5 * (jambs[0] + jambs[1])
     width = float(np.linalg.norm(jambs[1] - jambs[0]))
-    cut_left, cut_right = _box_cut(box, image_size[0]) if image_size else (False, False)
+    cut_left, cut_right = (_box_cut(box, image_size[0], cut_margin) if image_size
+                           else (False, False))
     est = DoorEstimate(center, width, side, frame, cut_left or cut_right)
     if cut_left != cut_right and width > 1e-6:
         seen, hidden = (jambs[1], jambs[0]) if cut_left else (jambs[0], jambs[1])

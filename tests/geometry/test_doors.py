@@ -82,3 +82,15 @@ def test_cut_box_knows_its_visible_jamb():
     est = place_door_rays(cut, K, t, q, ROOM, image_size=(320, 240))
     assert est.truncated and est.jamb is not None
     assert est.toward @ np.array([1.0, 0.0]) > 0.99 or est.toward @ np.array([-1.0, 0.0]) > 0.99
+
+
+def test_a_box_edge_within_the_cut_margin_of_the_border_is_cut():
+    t, q = _view(-0.35)
+    box = door_box(np.array([1.6, 0.0]), np.array([2.5, 0.0]), 0.0, 2.0, K, 320, 240, t, q)
+    near = [box[0] + 30.0, box[1], 317.0, box[3]]  # right edge 3 px short of the border
+    plain = place_door_rays(near, K, t, q, ROOM, image_size=(320, 240))  # 1.5 px: seen whole
+    assert not plain.truncated and plain.jamb is None
+    cut = place_door_rays(near, K, t, q, ROOM, image_size=(320, 240), cut_margin=3.2)
+    assert cut.truncated and cut.jamb is not None
+    assert cut.toward @ np.array([1.0, 0.0]) > 0.99 or cut.toward @ np.array([-1.0, 0.0]) > 0.99
+    np.testing.assert_allclose(cut.center, plain.center)  # only the jamb reading changes
