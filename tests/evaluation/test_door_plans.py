@@ -1,4 +1,4 @@
-"""eval/door_plans.py: door variants re-placed on one plan's rooms, on the bundled offices sample."""
+"""eval/door_plans.py: door variants re-placed on one plan's rooms (the offices sample)."""
 
 import csv
 import shutil
