@@ -72,6 +72,7 @@ def plan_rows(runs: list[dict[str, Any]], *, device_rows: bool = False,
             "rooms": r["rooms"], "area_mape": r["area_mape"], "aspect_mape": r["aspect_mape"],
             "ms_per_room": r["ms_per_room"], "missing_rooms": r["missing_rooms"],
             "doors_within_30cm": r.get("doors_within_30cm"),
+            "door_precision_30cm": r.get("door_precision_30cm"),
             "commit": r.get("commit", ""),
         })  # fmt: skip
     rows.sort(key=lambda x: (PRESETS.index(x["preset"]) if x["preset"] in PRESETS else 9,
@@ -188,12 +189,14 @@ def table3(runs: list[dict[str, Any]]) -> str:
     rows = plan_rows(runs)
     body = [[r["preset"], r["method"], r["inputs"], "on" if r["pose_noise"] else "off",
              r["clutter"], r["floors"], r["rooms"], r["area_mape"], r["aspect_mape"],
-             r["ms_per_room"], r["doors_within_30cm"]] for r in rows]  # fmt: skip
+             r["ms_per_room"], r["doors_within_30cm"], r["door_precision_30cm"]]
+            for r in rows]  # fmt: skip
     for preset, (a, s) in PAPER_TABLE3.items():
         body.append([preset, "GRIHA (paper, *quoted*)", "phone photos", "real", "real", "—",
-                     "—", a, s, "—", "—"])  # fmt: skip
+                     "—", a, s, "—", "—", "—"])  # fmt: skip
     header = ["preset", "method", "inputs", "pose noise", "clutter", "floors", "rooms",
-              "area MAPE %", "aspect MAPE %", "ms / room (geometry)", "doors ≤ 30 cm (room frame)"]
+              "area MAPE %", "aspect MAPE %", "ms / room (geometry)",
+              "doors found ≤ 30 cm (room frame)", "placed doors right ≤ 30 cm"]
     return _md_table(header, body)
 
 
@@ -290,7 +293,11 @@ def render_all(results_dir: str | Path, commit: str) -> str:
                  "`python eval/tables.py -m dataset=classrooms,offices,labs method=floorplane "
                  "inputs=model,oracle floors=15`, then "
                  "`python eval/tables.py stage=render`. Area and aspect-ratio mean absolute % "
-                 "error per the contract; mean over floors.\n")
+                 "error per the contract; mean over floors. Doors, pooled over the floors, "
+                 "each room's plan moved onto the true room's centroid (a whole room's drift "
+                 "does not count): the share of true doors with a placed door of their room "
+                 "within 30 cm, and the share of placed doors with a true door of their room "
+                 "within 30 cm (— where the run predates that count).\n")
     parts.append(table3(runs) if runs else "_not run yet_")
     parts.append("\nThe paper's comparison rows for MagicPlan, Tape Measure, Measure and "
                  "ARplan 3D are not transcribed here: this repository could not read the paper's "

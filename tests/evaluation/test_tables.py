@@ -35,6 +35,8 @@ def test_tiny_plan_setting(tmp_path):
     assert out["rooms"] >= 3 and len(out["floors"]) == 1
     # Oracle inputs, exact poses, no clutter: the plan is close to the truth.
     assert out["area_mape"] < 10.0
+    # true door boxes and exact poses: every true door found, every placed door right
+    assert out["doors_within_30cm"] == 1.0 and out["door_precision_30cm"] == 1.0
     json.dumps(out)  # JSON-ready
 
 
@@ -46,9 +48,14 @@ def test_door_source_override_is_its_own_setting(tmp_path):
     assert setting_tag(PlanSetting(**{**base.__dict__, "doors": "oracle"})) == setting_tag(base)
     out = run_plan_setting(no_doors, tmp_path / "cache", progress=False)
     assert out["doors_within_30cm"] == 0.0  # true doors exist, none was placed
-    from griha.evaluation.tables import plan_rows
+    assert out["doors_placed"] == 0 and out["doors_true"] > 0
+    assert out["door_precision_30cm"] is None  # no placed door to take a share over
+    from griha.evaluation.tables import plan_rows, table3
 
     assert plan_rows([out])[0]["inputs"] == "oracle, doors none"
+    # the precision column shows "—" where there is no share, the found column 0.00
+    assert "| oracle, doors none | off | none | 1 |" in table3([out])
+    assert table3([out]).splitlines()[2].endswith("| 0.00 | — |")
 
 
 def test_unknown_stage_is_an_error():
