@@ -7,8 +7,8 @@
 
 Each capture is planned once the way the benchmark plans it with the networks
 (``make_plan(layout="model", depth="model", doors="model")``), keeping every box the detector
-reports (it reports none under 0.25); each variant then only redoes what doors read: the
-boxes kept (:func:`griha.pipeline.select_door_boxes`) and stage 4
+reports down to a score of 0.05 (a variant's thresholds may not be lower); each variant then
+only redoes what doors read: the boxes kept (:func:`griha.pipeline.select_door_boxes`) and stage 4
 (:func:`griha.pipeline.place_doors`), on the same rooms (doors are placed after the rooms, so
 area and aspect are the same in every variant). A variant is ``NAME`` or
 ``NAME:KEY=VALUE,...`` with door fields of :class:`griha.pipeline.PlanOptions`
@@ -42,8 +42,10 @@ PRESETS = ["classrooms", "offices", "labs"]
 #: PlanOptions fields a variant may set: those read by door box selection and stage 4 only.
 DOOR_FIELDS = ("door_score", "door_photo_score", "door_corner_score", "door_corner_cut",
                "door_cut_margin", "door_frames", "door_merge_radius", "register_doors")
-#: The detector's own score floor (``DoorPredictor.predict``): stage 1 keeps all it reports.
-ALL_BOXES = {"door_score": 0.25, "door_photo_score": 0.25, "door_corner_score": None}
+#: Stage 1 of the one plan per capture keeps every box down to 0.05 (the detector runs at the
+#: lowest of these, see ``griha.pipeline.load_inputs``); a variant's thresholds must not be
+#: lower.
+ALL_BOXES = {"door_score": 0.05, "door_photo_score": 0.05, "door_corner_score": None}
 
 
 def parse_variant(text: str) -> tuple[str, dict]:
@@ -58,6 +60,11 @@ def parse_variant(text: str) -> tuple[str, dict]:
     if other:
         raise SystemExit(f"--variant {text!r}: {', '.join(other)} move rooms or stage 1's "
                          f"layouts; only door fields are reusable here ({', '.join(DOOR_FIELDS)})")
+    low = [k for k in ("door_score", "door_photo_score", "door_corner_score")
+           if opts.get(k) is not None and opts[k] < ALL_BOXES["door_score"]]
+    if low:
+        raise SystemExit(f"--variant {text!r}: {', '.join(low)} under "
+                         f"{ALL_BOXES['door_score']}, the floor stage 1 keeps boxes down to")
     return name, opts
 
 

@@ -194,8 +194,9 @@ class PlanOptions:
             76.0 / 67.3 % (classrooms / offices / labs), recall@30cm 78.8 / 83.4 / 75.2 ->
             78.8 / 85.3 / 75.2 % (``results/door_precision_select20.md``).
         door_photo_score: a door photo with no box above ``door_score`` keeps its best door
-            box when it scores at least this (the protocol says the photo shows a door; the
-            detector itself reports no box under 0.25, ``DoorPredictor.predict``).
+            box when it scores at least this (the protocol says the photo shows a door). The
+            detector runs at the lowest of the door thresholds, so that it reports such boxes
+            (until this stop it ran at its own 0.25, which hid those under it).
         door_corner_score: corner photos' boxes below this score are ignored (None: as
             ``door_score``); a door photo's boxes keep ``door_score``.
         door_cut_margin: a door box whose left or right edge lies within this fraction of
@@ -1449,7 +1450,11 @@ def load_inputs(
     elif doors == "model":
         predictor = _predictor("doors", weights.get("doors"))
         door_frames = list(frames)  # any photo may show a door
-        preds = predictor.predict(image_batch(door_frames))
+        # the detector's own floor is the lowest score any photo's boxes are kept at (its
+        # default, 0.25, would otherwise hide a door photo's weaker best box)
+        floor = min(v for v in (opts.door_score, opts.door_photo_score, opts.door_corner_score)
+                    if v is not None)
+        preds = predictor.predict(image_batch(door_frames), score_threshold=floor)
         for f, dets in zip(door_frames, preds, strict=True):
             found = [
                 {"box": [float(x) for x in d["box"]], "score": float(d.get("score", 1.0))}

@@ -284,7 +284,7 @@ def test_model_inputs_are_batched(square, monkeypatch):
             return [capture.load_layout(f) for f in capture.frames]
 
     class FakeDoors(FakeLayout):
-        def predict(self, images):
+        def predict(self, images, **kwargs):
             calls.append(("doors", len(images)))
             return [[{"box": list(b), "score": 0.9, "class": "door"} for b in f.doors]
                     + [{"box": [0, 0, 5, 5], "score": 0.1, "class": "door"}]
@@ -957,7 +957,7 @@ def test_door_photo_boxes_alone_or_strict_corner_photos_keep_the_door(square, mo
         def from_weights(cls, path=None):
             return cls()
 
-        def predict(self, images):
+        def predict(self, images, **kwargs):
             return [[{"box": list(b), "score": 0.9, "class": "door"} for b in f.doors]
                     + ([{"box": [60, 30, 80, 90], "score": 0.6, "class": "door"}]
                        if kinds[f.id] == "corner" else [])
@@ -995,7 +995,7 @@ def test_door_defaults_measured_on_the_selection_set_and_the_old_ones_reachable(
         def from_weights(cls, path=None):
             return cls()
 
-        def predict(self, images):
+        def predict(self, images, **kwargs):
             return [[{"box": list(b), "score": 0.9, "class": "door"} for b in f.doors]
                     + ([{"box": [60, 30, 80, 90], "score": 0.52, "class": "door"}]
                        if f.id == corner.id else [])
@@ -1008,3 +1008,31 @@ def test_door_defaults_measured_on_the_selection_set_and_the_old_ones_reachable(
                     options=PlanOptions(door_score=0.5, door_cut_margin=0.0))
     gt = read_plan(square / "ground_truth.json")
     assert len(new.plan.doors) == len(gt.doors) and len(old.plan.doors) > len(gt.doors)
+
+
+def test_the_detector_runs_at_the_lowest_door_threshold(square, monkeypatch):
+    """A door photo's weak best box (0.1) reaches the fallback: the detector is asked for it."""
+    import sys
+    import types
+
+    capture = read_capture(square)
+    asked = []
+
+    class FakeDoors:
+        @classmethod
+        def from_weights(cls, path=None):
+            return cls()
+
+        def predict(self, images, score_threshold=0.25):
+            asked.append(score_threshold)
+            return [[{"box": list(b), "score": 0.1, "class": "door"} for b in f.doors
+                     if 0.1 >= score_threshold] for f in capture.frames]
+
+    monkeypatch.setitem(sys.modules, "griha.models.door_infer",
+                        types.SimpleNamespace(DoorPredictor=FakeDoors))
+    res = make_plan(capture, doors="model")
+    assert asked == [0.05]  # min(door_score 0.55, door_photo_score 0.05)
+    assert res.plan.doors  # the door photo's 0.1 box placed its door
+    make_plan(capture, doors="model", options=PlanOptions(door_photo_score=0.6,
+                                                          door_corner_score=0.3))
+    assert asked[-1] == 0.3

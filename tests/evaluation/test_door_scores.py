@@ -112,6 +112,8 @@ def test_door_plans_script_takes_door_options_only():
         "s", {"door_score": 0.6, "door_cut_margin": 0.01})
     with pytest.raises(SystemExit, match="only door fields"):
         dp.parse_variant("rooms:ceiling_rescue=false")
+    with pytest.raises(SystemExit, match="door_photo_score under 0.05"):
+        dp.parse_variant("low:door_photo_score=0.01")
     assert dp.box_iou([0, 0, 2, 2], [0, 0, 2, 2]) == 1.0
     # a second door 0.2 m beside the first one's true door is a duplicate, 0.6 m a misplaced one
     truth = [np.array([1.0, 0.0])]
