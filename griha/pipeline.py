@@ -195,8 +195,11 @@ class PlanOptions:
             78.8 / 85.3 / 75.2 % (``results/door_precision_select20.md``).
         door_photo_score: a door photo with no box above ``door_score`` keeps its best door
             box when it scores at least this (the protocol says the photo shows a door). The
-            detector runs at the lowest of the door thresholds, so that it reports such boxes
-            (until this stop it ran at its own 0.25, which hid those under it).
+            detector runs at the lowest of the door thresholds, so that it reports such boxes.
+            0.25: the default was 0.05 before the thirteenth stop, but the detector ran at its own
+            0.25 and hid the boxes under it, so 0.25 was what the plans used; 0.05 in effect
+            adds one false door on the selection set (offices) and finds none
+            (``results/door_precision_select20_stage4.md``).
         door_corner_score: corner photos' boxes below this score are ignored (None: as
             ``door_score``); a door photo's boxes keep ``door_score``.
         door_cut_margin: a door box whose left or right edge lies within this fraction of
@@ -749,7 +752,7 @@ class PlanOptions:
     wall_thickness: float | str | None = None
     min_segment_points: int = 8
     door_score: float = 0.55
-    door_photo_score: float = 0.05
+    door_photo_score: float = 0.25
     door_corner_score: float | None = None
     door_corner_cut: bool = True
     door_cut_margin: float = 0.01

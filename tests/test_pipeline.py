@@ -1030,8 +1030,10 @@ def test_the_detector_runs_at_the_lowest_door_threshold(square, monkeypatch):
 
     monkeypatch.setitem(sys.modules, "griha.models.door_infer",
                         types.SimpleNamespace(DoorPredictor=FakeDoors))
-    res = make_plan(capture, doors="model")
-    assert asked == [0.05]  # min(door_score 0.55, door_photo_score 0.05)
+    assert not make_plan(capture, doors="model").plan.doors  # 0.1 < door_photo_score 0.25
+    assert asked == [0.25]  # min(door_score 0.55, door_photo_score 0.25)
+    res = make_plan(capture, doors="model", options=PlanOptions(door_photo_score=0.05))
+    assert asked[-1] == 0.05
     assert res.plan.doors  # the door photo's 0.1 box placed its door
     make_plan(capture, doors="model", options=PlanOptions(door_photo_score=0.6,
                                                           door_corner_score=0.3))
