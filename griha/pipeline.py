@@ -199,7 +199,7 @@ class PlanOptions:
             0.25: the default was 0.05 before the thirteenth stop, but the detector ran at its own
             0.25 and hid the boxes under it, so 0.25 was what the plans used; 0.05 in effect
             adds one false door on the selection set (offices) and finds none
-            (``results/door_precision_select20_stage4.md``).
+            (``results/door_precision_select20_final_stage4.md``).
         door_corner_score: corner photos' boxes below this score are ignored (None: as
             ``door_score``); a door photo's boxes keep ``door_score``.
         door_cut_margin: a door box whose left or right edge lies within this fraction of
