@@ -946,25 +946,11 @@ def test_door_options_are_checked_and_keyed(square):
 
 def test_door_photo_boxes_alone_or_strict_corner_photos_keep_the_door(square, monkeypatch):
     """Fake detector: every photo's true boxes at 0.9, plus a false box only corner photos get."""
-    import sys
-    import types
-
     capture = read_capture(square)
-    kinds = {f.id: f.kind for f in capture.frames}
-
-    class FakeDoors:
-        @classmethod
-        def from_weights(cls, path=None):
-            return cls()
-
-        def predict(self, images, **kwargs):
-            return [[{"box": list(b), "score": 0.9, "class": "door"} for b in f.doors]
-                    + ([{"box": [60, 30, 80, 90], "score": 0.6, "class": "door"}]
-                       if kinds[f.id] == "corner" else [])
-                    for f in capture.frames]
-
-    monkeypatch.setitem(sys.modules, "griha.models.door_infer",
-                        types.SimpleNamespace(DoorPredictor=FakeDoors))
+    _fake_door_detector(monkeypatch, capture, lambda f: (
+        [{"box": list(b), "score": 0.9, "class": "door"} for b in f.doors]
+        + ([{"box": [60, 30, 80, 90], "score": 0.6, "class": "door"}]
+           if f.kind == "corner" else [])))
     gt = read_plan(square / "ground_truth.json")
 
     def doors(**opts):
@@ -983,26 +969,13 @@ def test_door_photo_boxes_alone_or_strict_corner_photos_keep_the_door(square, mo
 def test_door_defaults_measured_on_the_selection_set_and_the_old_ones_reachable(square,
                                                                               monkeypatch):
     """A 0.52 box (a cabinet, say) places a door with the old threshold, not the new one."""
-    import sys
-    import types
-
     assert (PlanOptions().door_score, PlanOptions().door_cut_margin) == (0.55, 0.01)
     capture = read_capture(square)
     corner = next(f for f in capture.frames if f.kind == "corner")
-
-    class FakeDoors:
-        @classmethod
-        def from_weights(cls, path=None):
-            return cls()
-
-        def predict(self, images, **kwargs):
-            return [[{"box": list(b), "score": 0.9, "class": "door"} for b in f.doors]
-                    + ([{"box": [60, 30, 80, 90], "score": 0.52, "class": "door"}]
-                       if f.id == corner.id else [])
-                    for f in capture.frames]
-
-    monkeypatch.setitem(sys.modules, "griha.models.door_infer",
-                        types.SimpleNamespace(DoorPredictor=FakeDoors))
+    _fake_door_detector(monkeypatch, capture, lambda f: (
+        [{"box": list(b), "score": 0.9, "class": "door"} for b in f.doors]
+        + ([{"box": [60, 30, 80, 90], "score": 0.52, "class": "door"}]
+           if f.id == corner.id else [])))
     new = make_plan(capture, doors="model")
     old = make_plan(capture, doors="model",
                     options=PlanOptions(door_score=0.5, door_cut_margin=0.0))
@@ -1012,24 +985,9 @@ def test_door_defaults_measured_on_the_selection_set_and_the_old_ones_reachable(
 
 def test_the_detector_runs_at_the_lowest_door_threshold(square, monkeypatch):
     """A door photo's weak best box (0.1) reaches the fallback: the detector is asked for it."""
-    import sys
-    import types
-
     capture = read_capture(square)
-    asked = []
-
-    class FakeDoors:
-        @classmethod
-        def from_weights(cls, path=None):
-            return cls()
-
-        def predict(self, images, score_threshold=0.25):
-            asked.append(score_threshold)
-            return [[{"box": list(b), "score": 0.1, "class": "door"} for b in f.doors
-                     if 0.1 >= score_threshold] for f in capture.frames]
-
-    monkeypatch.setitem(sys.modules, "griha.models.door_infer",
-                        types.SimpleNamespace(DoorPredictor=FakeDoors))
+    asked = _fake_door_detector(monkeypatch, capture, lambda f: [
+        {"box": list(b), "score": 0.1, "class": "door"} for b in f.doors])
     assert not make_plan(capture, doors="model").plan.doors  # 0.1 < door_photo_score 0.25
     assert asked == [0.25]  # min(door_score 0.55, door_photo_score 0.25)
     res = make_plan(capture, doors="model", options=PlanOptions(door_photo_score=0.05))
@@ -1038,3 +996,28 @@ def test_the_detector_runs_at_the_lowest_door_threshold(square, monkeypatch):
     make_plan(capture, doors="model", options=PlanOptions(door_photo_score=0.6,
                                                           door_corner_score=0.3))
     assert asked[-1] == 0.3
+
+
+def _fake_door_detector(monkeypatch, capture, detections):
+    """Stand in for the door network: ``detections(frame)`` gives each photo's boxes.
+
+    Returns the list of the score thresholds the pipeline asked the detector for.
+    """
+    import sys
+    import types
+
+    asked: list[float] = []
+
+    class FakeDoors:
+        @classmethod
+        def from_weights(cls, path=None):
+            return cls()
+
+        def predict(self, images, score_threshold=0.25):
+            asked.append(score_threshold)
+            return [[d for d in detections(f) if d["score"] >= score_threshold]
+                    for f in capture.frames]
+
+    monkeypatch.setitem(sys.modules, "griha.models.door_infer",
+                        types.SimpleNamespace(DoorPredictor=FakeDoors))
+    return asked
