@@ -99,7 +99,7 @@ def door_plan(capture, base, raw_boxes: dict, options):
     ests = place_doors(capture, inputs, base.rooms, base.method, base.observations, base.theta,
                        register=options.register_doors, merge_radius=options.door_merge_radius,
                        frames=options.door_frames, corner_cut=options.door_corner_cut,
-                       cut_margin=options.door_cut_margin)
+                       cut_fraction=options.door_cut_margin)
     doors = [Door(room=e.room, center=e.center, width=e.width,  # type: ignore[attr-defined]
                   extra={"frames": e.frame.split(",")}) for e in ests]
     return Plan(rooms=base.plan.rooms, doors=doors, extra=dict(base.plan.extra)), ests, inputs
@@ -120,7 +120,7 @@ def blame_boxes(capture, base, inputs, door, options) -> list[dict]:
                                base.method, base.observations, base.theta,
                                register=options.register_doors,
                                merge_radius=options.door_merge_radius, frames="all",
-                               cut_margin=options.door_cut_margin)
+                               cut_fraction=options.door_cut_margin)
             if not ests:
                 continue
             d = min(float(np.linalg.norm(e.center - door.center)) for e in ests)

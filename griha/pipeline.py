@@ -2348,14 +2348,15 @@ def place_doors(
     capture: Capture, inputs: Inputs, reports: list[RoomReport], method: Method,
     observations: dict[str, FrameObservation] | None = None, theta: float = 0.0,
     register: bool = True, merge_radius: float = 0.5, frames: Literal["all", "door"] = "all",
-    corner_cut: bool = True, cut_margin: float = 0.0,
+    corner_cut: bool = True, cut_fraction: float = 0.0,
 ) -> list[DoorEstimate]:
     """Stage 4: doors of each solved room from its photos' door boxes.
 
     ``merge_radius``: see :func:`griha.geometry.doors.merge_doors`; ``frames``: ``"door"``
     places doors from the door photos' boxes only (``PlanOptions.door_frames``);
     ``corner_cut=False`` ignores corner photos' boxes cut by the image border
-    (``PlanOptions.door_corner_cut``); ``cut_margin``: ``PlanOptions.door_cut_margin``.
+    (``PlanOptions.door_corner_cut``); ``cut_fraction``: ``PlanOptions.door_cut_margin``, a
+    fraction of the image width (at least 1.5 pixels).
 
     Floor-plane method: each photo's pose is first corrected as the room fit saw it (the
     room's yaw correction) and registered onto the room's fitted walls (see
@@ -2396,7 +2397,7 @@ def place_doors(
                 else:
                     e = place_door_rays(det["box"], K, t, q, rep.polygon, frame=f.id,
                                         image_size=size,
-                                        cut_margin=max(1.5, cut_margin * size[0]))
+                                        cut_margin=max(1.5, cut_fraction * size[0]))
                 if e is None:
                     rep.warnings.append(f"{f.id}: a door box could not be placed on a wall")
                 elif corner_cut or f.kind != "corner" or not e.truncated:
@@ -2534,7 +2535,7 @@ def make_plan(
     door_ests = (place_doors(capture, stage2_inputs, reports, method, obs, theta,
                              register=opts.register_doors, merge_radius=opts.door_merge_radius,
                              frames=opts.door_frames, corner_cut=opts.door_corner_cut,
-                             cut_margin=opts.door_cut_margin)
+                             cut_fraction=opts.door_cut_margin)
                  if doors != "none" else [])
     geometry = time.perf_counter() - t_geo
     geometry_cpu = time.process_time() - cpu_geo
