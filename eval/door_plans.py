@@ -3,7 +3,8 @@
     python eval/door_plans.py --bench data/generated/select20/320x240
         [--presets classrooms offices labs] [--limit N]
         [--variant default --variant "s0.6:door_score=0.6" --variant "doorphotos:door_frames=door"]
-        [--classify default] [--check 1] [--out results/door_precision_select20]
+        [--classify default] [--check 1] [--layout oracle] [--door-weights W]
+        [--out results/door_precision_select20]
 
 Each capture is planned once the way the benchmark plans it with the networks
 (``make_plan(layout="model", depth="model", doors="model")``), keeping every box the detector
@@ -186,6 +187,9 @@ def main(argv: list[str] | None = None) -> int:
                     help="the variant whose false doors are listed (default: the first)")
     ap.add_argument("--check", type=int, default=0,
                     help="captures per preset also planned in full per variant, to compare")
+    ap.add_argument("--layout", choices=["model", "oracle"], default="model",
+                    help="the rooms' layouts: the network's (as the benchmark) or the capture's "
+                         "true ones (separates the layout's share of misplaced doors)")
     ap.add_argument("--door-weights", type=Path, default=None,
                     help="door detector weights (default: the bundled data/weights/door.pt)")
     ap.add_argument("--out", type=Path, default=Path("results/door_plans"))
@@ -213,7 +217,7 @@ def main(argv: list[str] | None = None) -> int:
             truth = capture.ground_truth
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
-                base = make_plan(capture, layout="model", depth="model", doors="model",
+                base = make_plan(capture, layout=args.layout, depth="model", doors="model",
                                  options=PlanOptions(**ALL_BOXES), weights=weights)
             if base.turns:
                 raise SystemExit(f"{cap_dir}: photos turned upright; not handled here")
@@ -225,7 +229,7 @@ def main(argv: list[str] | None = None) -> int:
                 if n_cap < args.check:
                     with warnings.catch_warnings():
                         warnings.simplefilter("ignore")
-                        full = make_plan(capture, layout="model", depth="model",
+                        full = make_plan(capture, layout=args.layout, depth="model",
                                          doors="model", options=options, weights=weights)
                     same = (len(full.plan.doors) == len(plan.doors) and all(
                         a.room == b.room and np.allclose(a.center, b.center, atol=1e-9)
@@ -279,7 +283,7 @@ def main(argv: list[str] | None = None) -> int:
         "",
         f"Command: `python eval/door_plans.py {cmd}`  ",
         f"Commit: `{git_commit()}`; {time.time() - t0:.0f} s. Per capture: `make_plan(layout="
-        "'model', depth='model', doors='model')` with the bundled networks"
+        f"'{args.layout}', depth='model', doors='model')` with the bundled networks"
         + (f" (door weights `{args.door_weights}`)" if args.door_weights else "")
         + ", once; each variant "
         "re-selects the detector's boxes and re-places the doors on the same rooms"

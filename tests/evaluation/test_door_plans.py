@@ -25,5 +25,9 @@ def test_variants_re_place_doors_as_full_plans_do(tmp_path):
     assert rows["strict"]["doors_true"] == rows["default"]["doors_true"] != "0"
     text = out.with_suffix(".md").read_text()
     assert "door weights" in text and "| offices | strict |" in text
+    # the capture's true layouts instead of the network's: the run says so
+    assert dp.main(["--bench", str(bench), "--presets", "offices", "--layout", "oracle",
+                    "--out", str(out)]) == 0
+    assert "make_plan(layout='oracle'" in out.with_suffix(".md").read_text()
     with pytest.raises(SystemExit, match="not a file"):
         dp.main(["--bench", str(bench), "--door-weights", str(tmp_path / "none.pt")])
