@@ -251,6 +251,23 @@ def _nearest(point, shift, candidates) -> float:
                      for c in candidates))
 
 
+def _nearest_doors(doors, others, shifts, sign: float) -> list[float | None]:
+    """Per door of ``doors``, the distance (m) to the nearest of ``others`` in the same room.
+
+    ``sign * shifts[room]`` is added to the door's centre first (+1: an estimated door moved
+    into the true room's frame; -1: a true door moved into the estimated room's). None when
+    the room is not in ``shifts`` or ``others`` has no door in it.
+    """
+    out: list[float | None] = []
+    for door in doors:
+        cands = [d.center for d in others if d.room == door.room]
+        if door.room not in shifts or not cands:
+            out.append(None)
+            continue
+        out.append(_nearest(door.center, sign * shifts[door.room], cands))
+    return out
+
+
 def _door_errors(estimate, truth) -> list[float | None]:
     """Per true door, the distance (m) to the nearest estimated door of the same room.
 
@@ -259,16 +276,8 @@ def _door_errors(estimate, truth) -> list[float | None]:
     and aspect do not see either) does not count; placement along and across the wall does.
     None when the room or its doors are missing.
     """
-    shifts = _room_shifts(estimate, truth)
-    out: list[float | None] = []
-    for door in truth.doors:
-        cands = [d.center for d in estimate.doors if d.room == door.room]
-        if door.room not in shifts or not cands:
-            out.append(None)
-            continue
-        # the estimated doors move with their room: -shift moves the true door instead
-        out.append(_nearest(door.center, -shifts[door.room], cands))
-    return out
+    # the estimated doors move with their room: -shift moves the true door instead
+    return _nearest_doors(truth.doors, estimate.doors, _room_shifts(estimate, truth), -1.0)
 
 
 def _placed_door_errors(estimate, truth) -> list[float | None]:
@@ -277,15 +286,7 @@ def _placed_door_errors(estimate, truth) -> list[float | None]:
     The same room frame as :func:`_door_errors`. None (unmatched) when the door's room is not
     in the truth or has no true door.
     """
-    shifts = _room_shifts(estimate, truth)
-    out: list[float | None] = []
-    for door in estimate.doors:
-        cands = [d.center for d in truth.doors if d.room == door.room]
-        if door.room not in shifts or not cands:
-            out.append(None)
-            continue
-        out.append(_nearest(door.center, shifts[door.room], cands))
-    return out
+    return _nearest_doors(estimate.doors, truth.doors, _room_shifts(estimate, truth), 1.0)
 
 
 def door_placement_errors(estimate, truth) -> tuple[list[float | None], list[float | None]]:
