@@ -98,9 +98,7 @@ def door_plan(capture, base, raw_boxes: dict, options):
         fid: select_door_boxes(boxes, kinds.get(fid) == "door", options)
         for fid, boxes in raw_boxes.items()})
     ests = place_doors(capture, inputs, base.rooms, base.method, base.observations, base.theta,
-                       register=options.register_doors, merge_radius=options.door_merge_radius,
-                       frames=options.door_frames, corner_cut=options.door_corner_cut,
-                       cut_fraction=options.door_cut_margin)
+                       options)
     doors = [Door(room=e.room, center=e.center, width=e.width,  # type: ignore[attr-defined]
                   extra={"frames": e.frame.split(",")}) for e in ests]
     return Plan(rooms=base.plan.rooms, doors=doors, extra=dict(base.plan.extra)), ests, inputs
@@ -112,16 +110,14 @@ def blame_boxes(capture, base, inputs, door, options) -> list[dict]:
     from griha.pipeline import place_doors
 
     frames = {f.id: f for f in capture.frames}
+    every_box = replace(options, door_frames="all", door_corner_cut=True)  # each box on its own
     out = []
     for fid in door.extra["frames"]:
         best = None
         for box in inputs.doors.get(fid, []):
             alone = replace(inputs, doors={fid: [box]})
             ests = place_doors(capture, alone, [r for r in base.rooms if r.id == door.room],
-                               base.method, base.observations, base.theta,
-                               register=options.register_doors,
-                               merge_radius=options.door_merge_radius, frames="all",
-                               cut_fraction=options.door_cut_margin)
+                               base.method, base.observations, base.theta, every_box)
             if not ests:
                 continue
             d = min(float(np.linalg.norm(e.center - door.center)) for e in ests)

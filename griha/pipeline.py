@@ -2347,16 +2347,13 @@ def solve_rooms(
 def place_doors(
     capture: Capture, inputs: Inputs, reports: list[RoomReport], method: Method,
     observations: dict[str, FrameObservation] | None = None, theta: float = 0.0,
-    register: bool = True, merge_radius: float = 0.5, frames: Literal["all", "door"] = "all",
-    corner_cut: bool = True, cut_fraction: float = 0.0,
+    options: PlanOptions | None = None,
 ) -> list[DoorEstimate]:
     """Stage 4: doors of each solved room from its photos' door boxes.
 
-    ``merge_radius``: see :func:`griha.geometry.doors.merge_doors`; ``frames``: ``"door"``
-    places doors from the door photos' boxes only (``PlanOptions.door_frames``);
-    ``corner_cut=False`` ignores corner photos' boxes cut by the image border
-    (``PlanOptions.door_corner_cut``); ``cut_fraction``: ``PlanOptions.door_cut_margin``, a
-    fraction of the image width (at least 1.5 pixels).
+    ``options`` (default ``PlanOptions()``) gives the door fields this stage reads:
+    ``register_doors``, ``door_frames``, ``door_cut_margin``, ``door_corner_cut`` and
+    ``door_merge_radius`` (the radius of :func:`griha.geometry.doors.merge_doors`).
 
     Floor-plane method: each photo's pose is first corrected as the room fit saw it (the
     room's yaw correction) and registered onto the room's fitted walls (see
@@ -2369,12 +2366,13 @@ def place_doors(
     """
     from griha.geometry.camera import matrix_to_quat, quat_from_yaw_pitch_roll, quat_to_matrix
 
+    opts = options if options is not None else PlanOptions()
     by_room = {r.id: r for r in reports if r.polygon is not None}
     out: list[DoorEstimate] = []
     for room, rep in by_room.items():
         ests: list[DoorEstimate] = []
         for f in capture.frames_of(room):
-            if frames == "door" and f.kind != "door":
+            if opts.door_frames == "door" and f.kind != "door":
                 continue
             K, t, q = f.intrinsics.K, f.pose.t, f.pose.q
             o = observations.get(f.id) if observations else None
@@ -2385,7 +2383,7 @@ def place_doors(
                     R = quat_to_matrix(quat_from_yaw_pitch_roll(-o.yaw_correction))
                     q = matrix_to_quat(R @ quat_to_matrix(q))
                 own = [s for s in rep.segments if s.frame == f.id]
-                if register and own:
+                if opts.register_doors and own:
                     dx, dy = photo_offset(own, rep.polygon, theta)
                     t = t + np.array([dx, 0.0, -dy])
             for det in inputs.doors.get(f.id, []):
@@ -2397,12 +2395,12 @@ def place_doors(
                 else:
                     e = place_door_rays(det["box"], K, t, q, rep.polygon, frame=f.id,
                                         image_size=size,
-                                        cut_margin=max(1.5, cut_fraction * size[0]))
+                                        cut_margin=max(1.5, opts.door_cut_margin * size[0]))
                 if e is None:
                     rep.warnings.append(f"{f.id}: a door box could not be placed on a wall")
-                elif corner_cut or f.kind != "corner" or not e.truncated:
+                elif opts.door_corner_cut or f.kind != "corner" or not e.truncated:
                     ests.append(e)
-        for e in merge_doors(ests, rep.polygon, radius=merge_radius):
+        for e in merge_doors(ests, rep.polygon, radius=opts.door_merge_radius):
             e.room = room  # type: ignore[attr-defined]
             out.append(e)
     return out
@@ -2532,10 +2530,7 @@ def make_plan(
             reports = _guard_refined_rooms(capture, first_pass, reports,
                                            opts.ceiling_refine_guard)
     warnings = pre_warnings + warnings
-    door_ests = (place_doors(capture, stage2_inputs, reports, method, obs, theta,
-                             register=opts.register_doors, merge_radius=opts.door_merge_radius,
-                             frames=opts.door_frames, corner_cut=opts.door_corner_cut,
-                             cut_fraction=opts.door_cut_margin)
+    door_ests = (place_doors(capture, stage2_inputs, reports, method, obs, theta, opts)
                  if doors != "none" else [])
     geometry = time.perf_counter() - t_geo
     geometry_cpu = time.process_time() - cpu_geo
