@@ -42,7 +42,8 @@ import numpy as np
 PRESETS = ["classrooms", "offices", "labs"]
 #: PlanOptions fields a variant may set: those read by door box selection and stage 4 only.
 DOOR_FIELDS = ("door_score", "door_photo_score", "door_corner_score", "door_corner_cut",
-               "door_cut_margin", "door_frames", "door_merge_radius", "register_doors")
+               "door_cut_margin", "door_frames", "door_merge_radius", "register_doors",
+               "door_foot_in", "door_foot_out", "door_foot_frames")
 #: Stage 1 of the one plan per capture keeps every box down to 0.05 (the detector runs at the
 #: lowest of these, see ``griha.pipeline.load_inputs``); a variant's thresholds must not be
 #: lower.

@@ -52,6 +52,7 @@ from griha.geometry.ceiling import (
 from griha.geometry.corners import CornerEstimate, corner_from_boundary
 from griha.geometry.doors import (
     DoorEstimate,
+    door_foot_offset,
     merge_doors,
     place_door_ratio,
     place_door_rays,
@@ -213,6 +214,26 @@ class PlanOptions:
             door photos' (``"door"``; a corner photo's boxes are then ignored).
         door_merge_radius: metres, views of one room's doors on the same side whose centres
             are closer than this are one door (:func:`griha.geometry.doors.merge_doors`).
+        door_foot_in: floor-plane: metres; a box whose bottom row meets the floor more than
+            this in front of the wall it is placed on (a cupboard or a shelf standing in front
+            of the wall, :func:`griha.geometry.doors.door_foot_offset`) places no door; None:
+            not checked. Boxes cut by the image's bottom border show no foot and are kept.
+        door_foot_out: floor-plane: metres; the same beyond the wall (a window's sill, whose
+            rays meet the floor far outside the room); None: not checked. Chosen (0.3 / 0.6,
+            every photo's boxes) on the selection set (20 floors per preset, learned layouts,
+            door stage 5; ``python eval/door_plans.py``,
+            ``results/door_precision_select20_foot.md``): placed doors' precision@30cm 72.5 /
+            77.1 / 67.0 -> 74.2 / 80.7 / 74.0 % (classrooms / offices / labs), recall@30cm
+            75.8 / 84.7 / 76.2 -> 74.2 / 84.7 / 76.2 %; on 30 held-out floors per preset
+            (``results/door_precision_heldout30_foot.md``) precision 87.3 / 81.6 / 72.8 ->
+            89.9 / 83.3 / 77.1 %, recall 87.3 / 90.3 / 81.5 -> 87.3 / 90.3 / 80.1 % (labs'
+            two lost doors are seen over benches: their boxes end at the benches' top). On
+            the selection set the true doors' boxes that are not cut meet the floor within
+            0.3 m of their walls in 157 of 164 corner-photo and 213 of 218 door-photo views;
+            0.2 / 0.4 lost more doors on the held-out floors.
+        door_foot_frames: whose boxes the foot checks apply to: ``"all"`` photos' (default;
+            corner photos' alone: labs' precision 72.4 % on the selection set) or only the
+            ``"corner"`` photos' (the protocol puts a door in every door photo).
         floor: floor-plane method: ``"calibrate"`` (default) intersects rays with the
             capture's ``floor_y`` and then self-calibrates each room's floor height from its
             photos' disagreement about its walls (no depth needed; removes most of the
@@ -758,6 +779,9 @@ class PlanOptions:
     door_cut_margin: float = 0.01
     door_frames: Literal["all", "door"] = "all"
     door_merge_radius: float = 0.5
+    door_foot_in: float | None = 0.3
+    door_foot_out: float | None = 0.6
+    door_foot_frames: Literal["all", "corner"] = "all"
     floor: Literal["calibrate", "capture", "depth"] = "calibrate"
     floor_max_std: float = 0.04
     estimated_floor_std: float = 0.3
@@ -825,6 +849,13 @@ class PlanOptions:
         if self.door_frames not in ("all", "door"):
             raise ValueError("PlanOptions.door_frames: expected 'all' or 'door', got "
                              f"{self.door_frames!r}")
+        if self.door_foot_frames not in ("all", "corner"):
+            raise ValueError("PlanOptions.door_foot_frames: expected 'all' or 'corner', got "
+                             f"{self.door_foot_frames!r}")
+        for name in ("door_foot_in", "door_foot_out"):
+            v = getattr(self, name)
+            if v is not None and not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
+                raise ValueError(f"PlanOptions.{name}: expected metres >= 0 or None, got {v!r}")
         for name in ("wall_range_power", "floor_range_power"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
@@ -2344,6 +2375,23 @@ def solve_rooms(
 # ----------------------------------------------------------------------------- stage 4
 
 
+def _foot_on_wall(box, K, t, q, height: float, polygon, side: int,
+                  image_size: tuple[int, int], opts: PlanOptions) -> bool:
+    """Whether a door box's foot meets the floor near the wall it was placed on.
+
+    Within ``opts.door_foot_in`` in front of it and ``opts.door_foot_out`` beyond it; True
+    where neither is set or the box's bottom is cut by the image border.
+    """
+    if opts.door_foot_in is None and opts.door_foot_out is None:
+        return True
+    off = door_foot_offset(box, K, t, q, height, polygon, side, image_size=image_size,
+                           cut_margin=max(1.5, opts.door_cut_margin * image_size[0]))
+    if off is None:
+        return True
+    return not ((opts.door_foot_in is not None and off < -opts.door_foot_in)
+                or (opts.door_foot_out is not None and off > opts.door_foot_out))
+
+
 def place_doors(
     capture: Capture, inputs: Inputs, reports: list[RoomReport], method: Method,
     observations: dict[str, FrameObservation] | None = None, theta: float = 0.0,
@@ -2352,7 +2400,8 @@ def place_doors(
     """Stage 4: doors of each solved room from its photos' door boxes.
 
     ``options`` (default ``PlanOptions()``) gives the door fields this stage reads:
-    ``register_doors``, ``door_frames``, ``door_cut_margin``, ``door_corner_cut`` and
+    ``register_doors``, ``door_frames``, ``door_cut_margin``, ``door_corner_cut``, the foot
+    checks ``door_foot_in`` / ``door_foot_out`` / ``door_foot_frames`` and
     ``door_merge_radius`` (the radius of :func:`griha.geometry.doors.merge_doors`).
 
     Floor-plane method: each photo's pose is first corrected as the room fit saw it (the
@@ -2398,7 +2447,14 @@ def place_doors(
                                         cut_margin=max(1.5, opts.door_cut_margin * size[0]))
                 if e is None:
                     rep.warnings.append(f"{f.id}: a door box could not be placed on a wall")
-                elif opts.door_corner_cut or f.kind != "corner" or not e.truncated:
+                elif not (opts.door_corner_cut or f.kind != "corner" or not e.truncated):
+                    continue
+                elif method == "floorplane" and o is not None and o.height is not None and (
+                        opts.door_foot_frames == "all" or f.kind == "corner") and not _foot_on_wall(
+                        det["box"], K, t, q, o.height, rep.polygon, e.side, size, opts):
+                    rep.warnings.append(f"{f.id}: a door box whose foot is off its wall "
+                                        f"{[round(float(x)) for x in det['box']]} places no door")
+                else:
                     ests.append(e)
         for e in merge_doors(ests, rep.polygon, radius=opts.door_merge_radius):
             e.room = room  # type: ignore[attr-defined]

@@ -983,6 +983,33 @@ def test_door_defaults_measured_on_the_selection_set_and_the_old_ones_reachable(
     assert len(new.plan.doors) == len(gt.doors) and len(old.plan.doors) > len(gt.doors)
 
 
+def test_door_boxes_whose_foot_is_off_the_floor_place_no_door(square, monkeypatch):
+    """A corner photo's box high on the wall (a window, a picture: its bottom edge above the
+    horizon, rows < 12 at this pitch) places a door unless the foot checks are on (default);
+    the true doors' boxes stand on their walls and stay."""
+    capture = read_capture(square)
+    _fake_door_detector(monkeypatch, capture, lambda f: (
+        [{"box": list(b), "score": 0.9, "class": "door"} for b in f.doors]
+        + ([{"box": [60, 2, 80, 10], "score": 0.9, "class": "door"}]
+           if f.kind == "corner" else [])))
+    gt = read_plan(square / "ground_truth.json")
+    assert (PlanOptions().door_foot_in, PlanOptions().door_foot_out) == (0.3, 0.6)
+    loose = make_plan(capture, doors="model",
+                      options=PlanOptions(door_foot_in=None, door_foot_out=None))
+    assert len(loose.plan.doors) > len(gt.doors)
+    for opts in ({}, {"door_foot_in": None}, {"door_foot_frames": "corner"}):
+        res = make_plan(capture, doors="model", options=PlanOptions(**opts),
+                        inputs=loose.inputs)
+        assert len(res.plan.doors) == len(gt.doors)
+        assert np.linalg.norm(res.plan.doors[0].center - gt.doors[0].center) < 0.05
+        assert any("foot is off its wall [60, 2, 80, 10]" in w for w in res.warnings)
+        assert res.plan.room("room").area == loose.plan.room("room").area
+    with pytest.raises(ValueError, match="door_foot_frames"):
+        PlanOptions(door_foot_frames="door").resolved("floorplane")
+    with pytest.raises(ValueError, match="door_foot_in"):
+        PlanOptions(door_foot_in=-0.1).resolved("floorplane")
+
+
 def test_the_detector_runs_at_the_lowest_door_threshold(square, monkeypatch):
     """A door photo's weak best box (0.1) reaches the fallback: the detector is asked for it."""
     capture = read_capture(square)

@@ -21,13 +21,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from griha.geometry.camera import plan_to_world, world_to_pixel
-from griha.geometry.projection import horizontal_ray
+from griha.geometry.projection import horizontal_ray, intersect_floor
 
 __all__ = [
     "DoorEstimate",
     "wall_hit_by_ray",
     "place_door_ratio",
     "place_door_rays",
+    "door_foot_offset",
     "merge_doors",
     "snap_to_boundary",
 ]
@@ -91,6 +92,17 @@ def _box_cut(box, width: int, margin: float = 1.5) -> tuple[bool, bool]:
     return u0 <= margin, u1 >= width - margin
 
 
+def _vertical_vanishing_point(K: ArrayLike, rotation: ArrayLike) -> tuple[float, float] | None:
+    """Pixel ``(u, v)`` where the images of the world's vertical lines meet (None: parallel)."""
+    from griha.geometry.camera import OPENCV_TO_ARCORE, quat_to_matrix
+
+    up_cv = OPENCV_TO_ARCORE @ (quat_to_matrix(rotation).T @ np.array([0.0, 1.0, 0.0]))
+    vp = np.asarray(K, dtype=np.float64) @ up_cv
+    if abs(vp[2]) < 1e-9:
+        return None
+    return float(vp[0] / vp[2]), float(vp[1] / vp[2])
+
+
 def _jamb_row(u: float, v0: float, v1: float, inward: float, K: ArrayLike,
               rotation: ArrayLike) -> float:
     """The box row at which a door jamb (a vertical line) touches the box edge ``u``.
@@ -100,13 +112,10 @@ def _jamb_row(u: float, v0: float, v1: float, inward: float, K: ArrayLike,
     row is the one from which the jamb's image line stays inside the box (``inward`` is +1 for
     the left edge, -1 for the right one).
     """
-    from griha.geometry.camera import OPENCV_TO_ARCORE, quat_to_matrix
-
-    up_cv = OPENCV_TO_ARCORE @ (quat_to_matrix(rotation).T @ np.array([0.0, 1.0, 0.0]))
-    vp = np.asarray(K, dtype=np.float64) @ up_cv
-    if abs(vp[2]) < 1e-9:
+    vp = _vertical_vanishing_point(K, rotation)
+    if vp is None:
         return 0.5 * (v0 + v1)  # verticals are parallel in the image
-    vpu, vpv = vp[0] / vp[2], vp[1] / vp[2]
+    vpu, vpv = vp
     for row, other in ((v0, v1), (v1, v0)):
         if abs(vpv - row) < 1e-9:
             continue
@@ -181,6 +190,71 @@ def place_door_rays(
         seen, hidden = (jambs[1], jambs[0]) if cut_left else (jambs[0], jambs[1])
         est.jamb, est.toward = seen, (hidden - seen) / np.linalg.norm(hidden - seen)
     return est
+
+
+def door_foot_offset(
+    box: ArrayLike, K: ArrayLike, translation: ArrayLike, rotation: ArrayLike,
+    camera_height: float, polygon: ArrayLike, side: int, *, image_size: tuple[int, int],
+    cut_margin: float = 1.5,
+) -> float | None:
+    """How far from the wall it is placed on a door box's bottom row meets the floor, metres.
+
+    A door stands in its wall and reaches the floor, so the lowest point of its leaf in the
+    photo, somewhere on the box's bottom row, is a point of its foot on the wall's line. The
+    rays through that row meet the floor plane along a line; of the part of it between the
+    box's left and right edges, this is the signed distance from the wall's line of the point
+    nearest to it: 0 where the part crosses the wall (a door), about minus its depth for
+    furniture standing in front of the wall (a cupboard, a bookshelf), positive beyond the
+    wall where the box's bottom is off the floor (a window's sill, a door seen over a desk),
+    ``inf`` where the whole row lies above the horizon. Where the photo looks at the wall
+    squarely the part runs along the wall and the distance is sharp; obliquely it spans a
+    range of distances and the test is looser.
+
+    Args:
+        box: ``[u0, v0, u1, v1]`` pixels (pixel-edge coordinates).
+        K: (3, 3) intrinsics.
+        translation: (3,) camera centre (world, metres).
+        rotation: (4,) camera-to-world quaternion.
+        camera_height: metres of the camera above the floor.
+        polygon: (N, 2) room polygon, counter-clockwise, plan metres.
+        side: index of the polygon side the door is placed on (from ``polygon[side]`` to
+            ``polygon[side + 1]``).
+        image_size: ``(width, height)`` pixels; a box whose bottom edge lies within
+            ``cut_margin`` of the image's bottom border shows no foot.
+        cut_margin: pixels.
+
+    Returns:
+        Metres, positive beyond the wall (outside the room), negative in front of it; None
+        when the box's bottom edge is cut by the image border.
+
+    >>> K = np.array([[100.0, 0, 50], [0, 100, 50], [0, 0, 1]])
+    >>> room = [[-2.0, -1.0], [2.0, -1.0], [2.0, 3.0], [-2.0, 3.0]]  # wall y = 3 ahead
+    >>> q = [0.0, 0.0, 0.0, 1.0]  # level, looking along plan +y (world -Z)
+    >>> # the wall 3 m ahead, the floor 1.5 m below: a foot there is at row 50 + 100 * 1.5 / 3
+    >>> door_foot_offset([40, 0, 60, 100.5], K, [0, 1.5, 0], q, 1.5, room, 2,
+    ...                  image_size=(100, 120))
+    0.0
+    >>> round(door_foot_offset([40, 0, 60, 110.5], K, [0, 1.5, 0], q, 1.5, room, 2,
+    ...                        image_size=(100, 120)), 3)  # at row 110: 2.5 m away, 0.5 m short
+    -0.5
+    >>> door_foot_offset([40, 0, 60, 40.5], K, [0, 1.5, 0], q, 1.5, room, 2,
+    ...                  image_size=(100, 120))  # above the horizon: never meets the floor
+    inf
+    """
+    if float(box[3]) >= image_size[1] - cut_margin:
+        return None
+    u0, _, u1, v1 = (float(x) - 0.5 for x in box)  # pixel edges -> centre coordinates
+    poly = np.asarray(polygon, dtype=np.float64)
+    a, b = poly[side], poly[(side + 1) % len(poly)]
+    d = (b - a) / np.linalg.norm(b - a)
+    outward = np.array([d[1], -d[0]])  # right of a -> b: outside a counter-clockwise room
+    t = np.asarray(translation, dtype=np.float64)
+    xy, ok = intersect_floor(np.array([[u0, v1], [u1, v1]]), K, t, rotation,
+                             float(t[1]) - camera_height)
+    if not ok.all():
+        return float("inf")  # a row end at or above the horizon: not a foot on the floor
+    lo, hi = sorted(float(x) for x in (xy - a) @ outward)  # linear along the row: ends bound
+    return 0.0 if lo <= 0.0 <= hi else round(lo if lo > 0 else hi, 9)
 
 
 def place_door_ratio(

@@ -4,6 +4,7 @@ import pytest
 from griha.geometry.camera import quat_from_yaw_pitch_roll
 from griha.geometry.doors import (
     DoorEstimate,
+    door_foot_offset,
     merge_doors,
     place_door_ratio,
     place_door_rays,
@@ -94,3 +95,27 @@ def test_a_box_edge_within_the_cut_margin_of_the_border_is_cut():
     assert cut.truncated and cut.jamb is not None
     assert cut.toward @ np.array([1.0, 0.0]) > 0.99 or cut.toward @ np.array([-1.0, 0.0]) > 0.99
     np.testing.assert_allclose(cut.center, plain.center)  # only the jamb reading changes
+
+
+@pytest.mark.parametrize("pitch", [-0.35, -0.6])
+def test_door_foot_offset_door_cupboard_window(pitch):
+    """Facing the wall (side 0, y = 0) squarely from 2.2 m: a door in it stands on it, the
+    same leaf 0.4 m into the room (a cupboard's front) 0.4 m in front, a leaf from 0.9 m up
+    (a window) far beyond; seen at 10 degrees a door still stands on it; a leaf cut by the
+    bottom border shows no foot."""
+    t, q = np.array([2.0, 1.5, -2.2]), quat_from_yaw_pitch_roll(np.radians(180), pitch)
+
+    def foot(a, b, low, high, t=t, q=q):
+        box = door_box(np.array(a), np.array(b), low, high, K, 320, 240, t, q)
+        return door_foot_offset(box, K, t, q, 1.5, ROOM, 0, image_size=(320, 240))
+
+    assert foot([1.6, 0.0], [2.5, 0.0], 0.0, 2.0) == 0.0
+    assert foot([1.6, 0.4], [2.5, 0.4], 0.0, 2.0) == pytest.approx(-0.4, abs=0.01)
+    assert foot([1.6, 0.0], [2.5, 0.0], 0.9, 1.0) > 1.0
+    assert foot([1.6, 0.0], [2.5, 0.0], 0.0, 2.0, *_view(pitch)) == 0.0
+    # a camera close to the wall (0.6 m), level: the door's foot is below the image
+    t, q = np.array([2.0, 1.5, -0.6]), quat_from_yaw_pitch_roll(np.radians(180), 0.0)
+    box = door_box(np.array([1.6, 0.0]), np.array([2.5, 0.0]), 0.0, 2.0, K, 320, 240, t, q)
+    assert box[3] > 240 - 3.2  # the pipeline's margin: 1 % of the width
+    assert door_foot_offset(box, K, t, q, 1.5, ROOM, 0, image_size=(320, 240),
+                            cut_margin=3.2) is None
