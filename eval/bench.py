@@ -3,6 +3,7 @@
     python eval/bench.py                      # CPU, a 5-room office floor (25 photos)
     python eval/bench.py --device cuda        # the same on a GPU when one is lent
     python eval/bench.py --variant phone --out results/bench_phone   # 12 MP photos
+    python eval/bench.py --variant phone --max-photo-side 0 --out results/bench_phone_full
 
 Writes ``results/bench.csv`` and ``results/bench.md`` (with commit and settings). Peak memory
 is the process's maximum resident set size (``ru_maxrss``), so it covers everything loaded.
@@ -66,6 +67,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--variant", default=None,
                     help="benchmark a contract-format variant of the floor instead "
                          "(griha.io.variants, e.g. phone: 12 MP photos)")
+    ap.add_argument("--max-photo-side", type=int, default=None, metavar="PIXELS",
+                    help="PlanOptions.max_photo_side for the floor runs (default: the "
+                         "pipeline's; 0: every photo at its own size)")
     ap.add_argument("--out", type=Path, default=REPO / "results")
     args = ap.parse_args(argv)
 
@@ -76,8 +80,11 @@ def main(argv: list[str] | None = None) -> int:
     from griha.evaluation.plans import bench_capture
     from griha.io import read_capture
     from griha.metrics.plan import score_plan
-    from griha.pipeline import make_plan
+    from griha.pipeline import PlanOptions, make_plan
     from griha.runrecord import git_commit
+
+    options = (PlanOptions() if args.max_photo_side is None
+               else PlanOptions(max_photo_side=args.max_photo_side or None))
 
     seed = five_room_seed(args.preset, args.seed, args.rooms)
     root = bench_capture(args.cache_dir, args.preset, seed, device=None, pose_noise=True,
@@ -100,7 +107,8 @@ def main(argv: list[str] | None = None) -> int:
     for method, inputs in (("floorplane", "model"), ("paper", "model"), ("floorplane", "oracle")):
         t0 = time.perf_counter()
         try:
-            result = make_plan(capture, method=method, depth=inputs, layout=inputs, doors=inputs)
+            result = make_plan(capture, method=method, depth=inputs, layout=inputs, doors=inputs,
+                               options=options)
         except Exception as exc:  # noqa: BLE001 - a missing model is reported, not fatal
             rows.append({"stage": f"floor {method}/{inputs}", "ms_per_photo": None,
                          "seconds_floor": None, "note": f"failed: {exc}"})
@@ -126,6 +134,7 @@ def main(argv: list[str] | None = None) -> int:
             "photos": len(capture.frames), "batch": args.batch, "peak_rss_mb": peak_mb,
             "variant": args.variant,
             "photo_size": [capture.intrinsics.width, capture.intrinsics.height],
+            "max_photo_side": options.max_photo_side,
             "torch": torch.__version__, "python": sys.version.split()[0]}
     args.out.mkdir(parents=True, exist_ok=True)
     suffix = "" if args.device == "cpu" else f"_{args.device}"

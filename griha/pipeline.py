@@ -97,6 +97,7 @@ from griha.geometry.walls import (
 )
 from griha.io import Capture, Door, Frame, Plan, Room
 from griha.io.plan import signed_area
+from griha.io.scaled import scaled_capture
 
 __all__ = [
     "METHODS",
@@ -561,6 +562,14 @@ class PlanOptions:
             held in portrait whose app stores the sensor's landscape image and pose) upright
             before the networks and the boundary extraction see them (see
             :mod:`griha.io.upright`); dumps are turned back.
+        max_photo_side: pixels; photos whose longer side is larger are downscaled to it
+            (aspect ratio kept) as they load, with their intrinsics, door boxes, depth and
+            layout maps (:mod:`griha.io.scaled`); the networks and the geometry then work at
+            that size, and ``--dump`` maps come back at the photos' size. None: every photo
+            at its own size. On the benchmark offices floor 900005 written at 3840 x 2880
+            (``griha.io.variants``' ``phone``), ``griha plan`` on one thread took 21.5 s and
+            peaked at 1.26 GB with 1024, 25.9 s and 3.2 GB at full size (area MAPE 4.98
+            against 4.61 %; one floor, within the spread of a rerun of a recipe).
         ceiling_pull_in: with ``ceiling_rescue``, also move floor points that lie beyond the
             wall the ceiling shows by more than this relative distance back onto it (a wall's
             foot cannot be behind the wall); None (default): never. Measured worse with the
@@ -819,6 +828,7 @@ class PlanOptions:
     ceiling_tilt: float = 0.005
     ceiling_photo_sigma: float | None = None
     upright: bool = True
+    max_photo_side: int | None = 1024
     corner_rays: bool = True
     corner_adjust: bool | None = None
     notches: bool | None = None
@@ -849,6 +859,11 @@ class PlanOptions:
         if self.door_frames not in ("all", "door"):
             raise ValueError("PlanOptions.door_frames: expected 'all' or 'door', got "
                              f"{self.door_frames!r}")
+        v = self.max_photo_side
+        if v is not None and not (isinstance(v, (int, np.integer)) and not isinstance(v, bool)
+                                  and v >= 16):
+            raise ValueError(f"PlanOptions.max_photo_side: expected pixels >= 16 or None, "
+                             f"got {v!r}")
         if self.door_foot_frames not in ("all", "corner"):
             raise ValueError("PlanOptions.door_foot_frames: expected 'all' or 'corner', got "
                              f"{self.door_foot_frames!r}")
@@ -1026,6 +1041,7 @@ class Stage1Key(NamedTuple):
     layout: str
     doors: str
     upright: bool
+    max_photo_side: int | None
     use_door_photos: bool
     floor_from_depth: bool
     reads_depth: bool
@@ -1045,7 +1061,8 @@ def stage1_key(method: str, depth: str, layout: str, doors: str, opts: PlanOptio
     depends on per-layout and per-depth-source defaults).
     """
     opts = opts.resolved(method, layout, depth)
-    return Stage1Key(method, depth, layout, doors, opts.upright, opts.use_door_photos,
+    return Stage1Key(method, depth, layout, doors, opts.upright, opts.max_photo_side,
+                     opts.use_door_photos,
                      opts.floor == "depth", _checks_depth(method, opts), opts.door_score,
                      opts.door_photo_score, opts.door_corner_score,
                      tuple(getattr(opts, name) for name in _LAYOUT_POST),
@@ -1194,6 +1211,9 @@ class PlanResult:
             the capture's ``floor_y``, or the one estimated from depth (the storey's with
             ``PlanOptions.estimated_floor="storey"``; ``inputs.floor_y`` is then the median
             of the rooms' own).
+        sizes: frame id -> ``(width, height)`` pixels at which the photo was planned, for the
+            photos downscaled by ``PlanOptions.max_photo_side`` (``inputs`` and
+            ``observations`` are at that size; upright, as ``turns`` says).
     """
 
     plan: Plan
@@ -1208,6 +1228,7 @@ class PlanResult:
     doors: list[DoorEstimate] = field(default_factory=list)
     turns: dict[str, int] = field(default_factory=dict)
     floor_y: float | None = None
+    sizes: dict[str, tuple[int, int]] = field(default_factory=dict)
 
     @property
     def ms_per_room(self) -> float:
@@ -2510,6 +2531,10 @@ def make_plan(
 
         capture = upright_capture(capture)
         turns = dict(getattr(capture, "turns", {}))
+    source = capture
+    capture = scaled_capture(capture, opts.max_photo_side)
+    sizes = {f.id: (f.intrinsics.width, f.intrinsics.height)
+             for f, g in zip(capture.frames, source.frames, strict=True) if f is not g}
     key = stage1_key(method, depth, layout, doors, opts, weights)
     if inputs is None:
         inputs = load_inputs(capture, method=method, depth=depth, layout=layout, doors=doors,
@@ -2610,4 +2635,4 @@ def make_plan(
         all_warnings.append(f"{len(turns)} photo(s) stored sideways or upside down were turned "
                             f"upright by their poses: {', '.join(sorted(turns))}")
     return PlanResult(plan, reports, all_warnings, obs, inputs, theta, method, opts, seconds,
-                      door_ests, turns, stage2_inputs.floor_y)
+                      door_ests, turns, stage2_inputs.floor_y, sizes)

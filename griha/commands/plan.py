@@ -110,6 +110,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--upright", action=argparse.BooleanOptionalAction, default=True,
                    help="turn photos stored sideways or upside down upright by their poses' "
                         "gravity before anything looks at them (default: on)")
+    g.add_argument("--max-photo-side", type=int, default=1024, metavar="PIXELS",
+                   help="photos whose longer side is larger are planned downscaled to it "
+                        "(a phone's 12 MP photos: 1024 x 768); dumps come back at the photos' "
+                        "size; 0: every photo at its own size (default: 1024)")
 
 
 # ----------------------------------------------------------------------------- outputs
@@ -185,6 +189,8 @@ def build_report(result, capture, ground_truth=None) -> dict[str, Any]:
         "seconds": result.seconds,
         "ms_per_room": result.ms_per_room,
     }
+    if result.sizes:  # photos planned downscaled (PlanOptions.max_photo_side)
+        rep["planned_sizes"] = {fid: list(wh) for fid, wh in result.sizes.items()}
     if result.inputs.layout_support:  # how firmly the layout network placed each wall foot
         rep["layout_support"] = {fid: (float(v) if np.isfinite(v) else None)
                                  for fid, v in result.inputs.layout_support.items()}
@@ -198,12 +204,22 @@ def build_report(result, capture, ground_truth=None) -> dict[str, Any]:
     return rep
 
 
+def _planned_size_note(rep: dict[str, Any]) -> str:
+    sizes = rep.get("planned_sizes") or {}
+    if not sizes:
+        return ""
+    shown = sorted({f"{w}x{h}" for w, h in sizes.values()})
+    return (f"; {len(sizes)} photo(s) planned downscaled to {', '.join(shown)} px "
+            f"(max_photo_side {rep['options'].get('max_photo_side')})")
+
+
 def format_report(rep: dict[str, Any]) -> str:
     """Markdown per-room report (areas, sides, aspect ratios, photos, warnings, errors)."""
     lines = [f"# Plan of {rep['capture']}", "",
              f"method `{rep['method']}`, inputs {rep['inputs']}, floor_y "
              f"{rep['floor_y']:.3f} m ({rep['floor_y_source']}), Manhattan angle "
-             f"{rep['manhattan_deg']:.2f} deg, {rep['ms_per_room']:.1f} ms per room", "",
+             f"{rep['manhattan_deg']:.2f} deg, {rep['ms_per_room']:.1f} ms per room"
+             + _planned_size_note(rep), "",
              "| room | area m² | sides m | aspect | photos | area err % | aspect err % |",
              "| --- | ---: | --- | ---: | --- | ---: | ---: |"]
     scores = {r["id"]: r for r in rep.get("score", {}).get("rooms", [])}
@@ -260,19 +276,33 @@ def write_outputs(result, capture, out_dir: Path, *, dump: bool = False) -> dict
     (out_dir / "report.json").write_text(json.dumps(rep, indent=1, default=float) + "\n")
     (out_dir / "report.md").write_text(format_report(rep))
     if dump:
+        import cv2
+
         from griha.geometry.upright import turn_box, turn_raster
 
         d = out_dir / "dump"
         back = {fid: -k % 4 for fid, k in result.turns.items()}  # to the photos as stored
+
+        def upright_size(fid: str) -> tuple[int, int]:
+            """The photo's size as stored, turned upright as it was planned."""
+            K = capture.frame(fid).intrinsics
+            return (K.height, K.width) if back.get(fid, 0) % 2 else (K.width, K.height)
+
         for fid, lab in result.inputs.layouts.items():
+            if fid in result.sizes:  # layout maps have the photo's size (the contract)
+                lab = cv2.resize(lab, upright_size(fid), interpolation=cv2.INTER_NEAREST)
             write_layout_png(d / "layout" / f"{fid}.png", turn_raster(lab, back.get(fid, 0)))
-        for fid, dep in result.inputs.depths.items():
+        for fid, dep in result.inputs.depths.items():  # any size of the photo's aspect ratio
             write_depth_png(d / "depth" / f"{fid}.png", turn_raster(dep, back.get(fid, 0)))
         doors = {}
         for fid, dets in result.inputs.doors.items():
+            w, h = upright_size(fid)
+            if fid in result.sizes:
+                sx, sy = w / result.sizes[fid][0], h / result.sizes[fid][1]
+                dets = [{**det, "box": [det["box"][0] * sx, det["box"][1] * sy,
+                                        det["box"][2] * sx, det["box"][3] * sy]}
+                        for det in dets]
             if back.get(fid):
-                K = capture.frame(fid).intrinsics  # the photo as stored
-                w, h = (K.height, K.width) if back[fid] % 2 else (K.width, K.height)
                 dets = [{**det, "box": list(turn_box(det["box"], w, h, back[fid]))}
                         for det in dets]
             doors[fid] = dets
@@ -336,6 +366,7 @@ def _options(args: argparse.Namespace):
                        wall_vote=args.wall_vote,
                        ceiling_rescue=args.ceiling_rescue, ceiling_refine=args.ceiling_refine,
                        ceiling_depth_check=args.ceiling_depth_check, upright=args.upright,
+                       max_photo_side=args.max_photo_side or None,
                        notches=args.notches, notch_corners=args.corner_notches,
                        floor_depth_sigma=args.floor_depth_sigma,
                        camera_margin=args.camera_margin,

@@ -30,6 +30,7 @@ __all__ = [
     "Pose",
     "Frame",
     "Capture",
+    "resample_depth",
     "read_capture",
     "validate_capture",
     "write_capture",
@@ -165,6 +166,23 @@ class Frame:
         return out
 
 
+def resample_depth(depth: NDArray[np.float32], size: tuple[int, int]) -> NDArray[np.float32]:
+    """A Z depth map (metres, 0 where unknown) resampled to ``size = (width, height)``.
+
+    Bilinearly where all the pixels interpolated between have a value, elsewhere the pixel
+    nearest each output pixel's centre (:func:`griha.data.resample.resize_nearest`), so 0,
+    no value, is never blended in. Unchanged when it has that size.
+    """
+    import cv2
+
+    if depth.shape[::-1] == tuple(size):
+        return depth
+    smooth = cv2.resize(depth, size, interpolation=cv2.INTER_LINEAR)
+    full = cv2.resize((depth > 0).astype(np.float32), size,
+                      interpolation=cv2.INTER_LINEAR) > 1.0 - 1e-6
+    return np.where(full, smooth, resize_nearest(depth, size[::-1]))
+
+
 @dataclass
 class Capture:
     """A validated capture folder.
@@ -236,16 +254,8 @@ class Capture:
         Raises:
             CaptureError: when the frame has no ``depth`` file.
         """
-        import cv2
-
         depth = read_depth_png(self.path(self._required_file(frame, "depth")))
-        size = self._stored_size(frame)
-        if depth.shape[::-1] != size:
-            smooth = cv2.resize(depth, size, interpolation=cv2.INTER_LINEAR)
-            full = cv2.resize((depth > 0).astype(np.float32), size,
-                              interpolation=cv2.INTER_LINEAR) > 1.0 - 1e-6
-            depth = np.where(full, smooth, resize_nearest(depth, size[::-1]))
-        return depth
+        return resample_depth(depth, self._stored_size(frame))
 
     def _stored_size(self, frame: Frame) -> tuple[int, int]:
         """``(width, height)`` of ``frame``'s image as stored."""

@@ -212,7 +212,7 @@ class LayoutPredictor:
     def _predict_batch(self, chunk: list[NDArray[np.uint8]], size: tuple[int, int],
                        dchunk: list) -> list[LayoutPrediction]:
         """:meth:`predict_full` of photos that share the network input ``size``."""
-        from griha.data.layout import prepare_input
+        from griha.data.layout_input import prepare_input
 
         x = torch.from_numpy(np.stack([prepare_input(im, size, self.lines, d)
                                        for im, d in zip(chunk, dchunk, strict=True)])
