@@ -84,9 +84,8 @@ def main(argv: list[str] | None = None) -> int:
     from tqdm import tqdm
 
     from griha.io import read_capture
-    from griha.io.upright import upright_capture
     from griha.metrics.plan import polygon_area
-    from griha.pipeline import PlanOptions, load_inputs, make_plan
+    from griha.pipeline import PlanOptions, load_inputs, make_plan, planning_view
     from griha.runrecord import git_commit, write_rows_csv
     from griha.synth.provenance import describe
 
@@ -134,8 +133,8 @@ def main(argv: list[str] | None = None) -> int:
                 examined = {room: e for room, e in base.items() if abs(e) > args.min_error}
                 if not examined:
                     continue  # no true layouts to read
-                # the true layouts of the photos as make_plan turns them upright
-                upright = upright_capture(capture) if options.upright else capture
+                # the true layouts of the photos as make_plan sees them (upright, downscaled)
+                upright = planning_view(capture, options)
                 true = load_inputs(upright, layout="oracle", doors="none",
                                    options=options).layouts
                 for room, err in examined.items():

@@ -159,9 +159,8 @@ def main(argv: list[str] | None = None) -> int:
     from griha.evaluation.plans import parse_variant
     from griha.evaluation.walls import pose_frame_error, side_errors, truth_in_pose_frame
     from griha.io import read_capture
-    from griha.io.upright import upright_capture
     from griha.metrics.plan import polygon_area
-    from griha.pipeline import PlanOptions, make_plan
+    from griha.pipeline import PlanOptions, make_plan, planning_view
     from griha.runrecord import git_commit, write_rows_csv
     from griha.synth.capture import with_true_poses
     from griha.synth.provenance import describe
@@ -211,7 +210,7 @@ def main(argv: list[str] | None = None) -> int:
                 warnings.simplefilter("ignore")
                 result = make_plan(capture, layout=args.layout, depth=args.depth, doors="none",
                                    options=options)
-            upright = upright_capture(capture) if args.stereo and options.upright else capture
+            upright = planning_view(capture, options) if args.stereo else capture
             true_frames = {f.id: f for f in true_cap.frames}
             for room in result.rooms:
                 if room.polygon is None or room.id not in truth:

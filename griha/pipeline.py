@@ -114,6 +114,7 @@ __all__ = [
     "line_manhattan_angle",
     "solve_rooms",
     "select_door_boxes",
+    "planning_view",
     "place_doors",
     "make_plan",
     "Stage1Key",
@@ -228,7 +229,7 @@ class PlanOptions:
             75.8 / 84.7 / 76.2 -> 74.2 / 84.7 / 76.2 %; on 30 held-out floors per preset
             (``results/door_precision_heldout30_foot.md``) precision 87.3 / 81.6 / 72.8 ->
             89.9 / 83.3 / 77.1 %, recall 87.3 / 90.3 / 81.5 -> 87.3 / 90.3 / 80.1 % (labs'
-            two lost doors are seen over benches: their boxes end at the benches' top). On
+            two doors lost: benches hide the feet of two of the dropped true-door boxes). On
             the selection set the true doors' boxes that are not cut meet the floor within
             0.3 m of their walls in 157 of 164 corner-photo and 213 of 218 door-photo views;
             0.2 / 0.4 lost more doors on the held-out floors.
@@ -2486,6 +2487,23 @@ def place_doors(
 # ----------------------------------------------------------------------------- stage 5
 
 
+def planning_view(capture: Capture, options: PlanOptions | None = None) -> Capture:
+    """The capture as :func:`make_plan` plans it: turned upright and downscaled.
+
+    Photos stored sideways are turned upright (``options.upright``,
+    :func:`griha.io.upright.upright_capture`), photos larger than ``options.max_photo_side``
+    downscaled (:func:`griha.io.scaled.scaled_capture`). Stage-1 inputs made outside
+    :func:`make_plan` (true layouts, say) and passed to it must be made from this view, at
+    its sizes; ``capture`` itself when nothing changes.
+    """
+    opts = options if options is not None else PlanOptions()
+    if opts.upright:
+        from griha.io.upright import upright_capture
+
+        capture = upright_capture(capture)
+    return scaled_capture(capture, opts.max_photo_side)
+
+
 def make_plan(
     capture: Capture,
     *,
@@ -2525,16 +2543,11 @@ def make_plan(
     """
     t_start = time.perf_counter()
     opts = (options or PlanOptions()).resolved(method, layout, depth)
-    turns: dict[str, int] = {}
-    if opts.upright:
-        from griha.io.upright import upright_capture
-
-        capture = upright_capture(capture)
-        turns = dict(getattr(capture, "turns", {}))
-    source = capture
-    capture = scaled_capture(capture, opts.max_photo_side)
+    upright = planning_view(capture, replace(opts, max_photo_side=None))
+    turns = dict(getattr(upright, "turns", {}))
+    capture = scaled_capture(upright, opts.max_photo_side)
     sizes = {f.id: (f.intrinsics.width, f.intrinsics.height)
-             for f, g in zip(capture.frames, source.frames, strict=True) if f is not g}
+             for f, g in zip(capture.frames, upright.frames, strict=True) if f is not g}
     key = stage1_key(method, depth, layout, doors, opts, weights)
     if inputs is None:
         inputs = load_inputs(capture, method=method, depth=depth, layout=layout, doors=doors,
@@ -2547,6 +2560,14 @@ def make_plan(
         missing = sorted({f.id for f in capture.frames if f.kind == "corner"} - set(inputs.layouts))
         if missing:
             raise PipelineError(f"inputs: no layout for frame(s) {', '.join(missing[:5])}")
+        sized = [fid for fid, lab in inputs.layouts.items() if lab.shape != (
+            capture.frame(fid).intrinsics.height, capture.frame(fid).intrinsics.width)]
+        if sized:
+            f = capture.frame(sized[0]).intrinsics
+            raise PipelineError(
+                f"inputs: layout map of frame {sized[0]} is {inputs.layouts[sized[0]].shape[::-1]}"
+                f" px, the photo is planned at {f.width}x{f.height} (inputs made from another "
+                "view of the capture: use griha.pipeline.planning_view)")
     if method == "floorplane" and inputs.floor_y_source == "capture" and all(
             f.pose.t[1] <= inputs.room_floor_y.get(f.room, inputs.floor_y) for f in capture.frames):
         ys = [f.pose.t[1] for f in capture.frames]

@@ -87,3 +87,44 @@ def test_dumps_of_a_downscaled_capture_come_back_at_the_photos_size(double, tmp_
         assert np.mean(lab == big.load_layout(f)) > 0.97
         if f.doors:  # the boxes at the photo's scale again, to the pixel of the half size
             np.testing.assert_allclose([b["box"] for b in boxes[f.id]], f.doors, atol=1e-6)
+
+
+def test_a_sideways_large_capture_is_turned_then_scaled(double, tmp_path):
+    """Stored sideways at 2x: turned upright by the poses, then planned at half size; the plan
+    is the small upright capture's, and the dumped maps are as the photos are stored."""
+    from griha.cli import main
+
+    side = write_variant(double[1], tmp_path / "side", "sideways")
+    small = make_plan(read_capture(double[0]))
+    got = make_plan(read_capture(side), options=PlanOptions(max_photo_side=160))
+    assert got.turns and got.sizes == {f: (160, 120) for f in got.turns}
+    for room in small.plan.rooms:
+        assert got.plan.room(room.id).area == pytest.approx(room.area, rel=0.01)
+    out = tmp_path / "out"
+    assert main(["plan", str(side), "--out", str(out), "--layout", "oracle", "--depth",
+                 "oracle", "--doors", "oracle", "--dump", "--max-photo-side", "160"]) == 0
+    cap = read_capture(side)
+    boxes = json.loads((out / "dump" / "doors.json").read_text())
+    for f in cap.frames:
+        lab = read_layout_png(out / "dump" / "layout" / f"{f.id}.png")
+        assert lab.shape == (320, 240) and np.mean(lab == cap.load_layout(f)) > 0.97
+        if f.doors:
+            np.testing.assert_allclose([b["box"] for b in boxes[f.id]], f.doors, atol=1e-6)
+
+
+def test_inputs_made_from_another_view_are_refused(double):
+    """True layouts read at the photos' size do not fit a plan made at half of it."""
+    from griha.pipeline import PipelineError, load_inputs, planning_view
+
+    big = read_capture(double[1])
+    opts = PlanOptions(max_photo_side=160)
+    first = make_plan(big, options=opts)
+    full = load_inputs(big, layout="oracle", depth="oracle", doors="oracle", options=opts)
+    full.stage1_key = first.inputs.stage1_key
+    with pytest.raises(PipelineError, match="planned at 160x120.*planning_view"):
+        make_plan(big, options=opts, inputs=full)
+    view = load_inputs(planning_view(big, opts), layout="oracle", depth="oracle",
+                       doors="oracle", options=opts)
+    view.stage1_key = first.inputs.stage1_key
+    again = make_plan(big, options=opts, inputs=view)
+    assert again.plan.rooms[0].area == pytest.approx(first.plan.rooms[0].area, rel=0.005)
