@@ -219,7 +219,9 @@ class PlanOptions:
         door_foot_in: floor-plane: metres; a box whose bottom row meets the floor more than
             this in front of the wall it is placed on (a cupboard or a shelf standing in front
             of the wall, :func:`griha.geometry.doors.door_foot_offset`) places no door; None:
-            not checked. Boxes cut by the image's bottom border show no foot and are kept.
+            not checked. Boxes cut by the image's bottom border show no foot and are kept;
+            the capture's own boxes (``doors="oracle"``) are doors and are not checked (a
+            bench hides some of their feet: Table 3's true-input labs rows lost a door).
         door_foot_out: floor-plane: metres; the same beyond the wall (a window's sill, whose
             rays meet the floor far outside the room); None: not checked. Chosen (0.3 / 0.6,
             every photo's boxes) on the selection set (20 floors per preset, learned layouts,
@@ -2439,6 +2441,8 @@ def place_doors(
 
     opts = options if options is not None else PlanOptions()
     by_room = {r.id: r for r in reports if r.polygon is not None}
+    # the foot checks sort a detector's boxes; a capture's own boxes are doors
+    checked = inputs.sources.get("doors") != "oracle"
     out: list[DoorEstimate] = []
     for room, rep in by_room.items():
         ests: list[DoorEstimate] = []
@@ -2471,7 +2475,8 @@ def place_doors(
                     rep.warnings.append(f"{f.id}: a door box could not be placed on a wall")
                 elif not (opts.door_corner_cut or f.kind != "corner" or not e.truncated):
                     continue
-                elif method == "floorplane" and o is not None and o.height is not None and (
+                elif method == "floorplane" and checked and o is not None and (
+                        o.height is not None) and (
                         opts.door_foot_frames == "all" or f.kind == "corner") and not _foot_on_wall(
                         det["box"], K, t, q, o.height, rep.polygon, e.side, size, opts):
                     rep.warnings.append(f"{f.id}: a door box whose foot is off its wall "

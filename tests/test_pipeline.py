@@ -1004,6 +1004,15 @@ def test_door_boxes_whose_foot_is_off_the_floor_place_no_door(square, monkeypatc
         assert np.linalg.norm(res.plan.doors[0].center - gt.doors[0].center) < 0.05
         assert any("foot is off its wall [60, 2, 80, 10]" in w for w in res.warnings)
         assert res.plan.room("room").area == loose.plan.room("room").area
+    # a capture's own boxes (doors="oracle") are doors: not checked
+    from dataclasses import replace
+
+    from griha.pipeline import place_doors
+
+    own = replace(loose.inputs, sources={**loose.inputs.sources, "doors": "oracle"})
+    kept = place_doors(capture, own, loose.rooms, loose.method, loose.observations, loose.theta,
+                       PlanOptions())
+    assert len(kept) == len(loose.plan.doors)
     with pytest.raises(ValueError, match="door_foot_frames"):
         PlanOptions(door_foot_frames="door").resolved("floorplane")
     with pytest.raises(ValueError, match="door_foot_in"):
