@@ -569,10 +569,13 @@ class PlanOptions:
             (aspect ratio kept) as they load, with their intrinsics, door boxes, depth and
             layout maps (:mod:`griha.io.scaled`); the networks and the geometry then work at
             that size, and ``--dump`` maps come back at the photos' size. None: every photo
-            at its own size. On the benchmark offices floor 900005 written at 3840 x 2880
-            (``griha.io.variants``' ``phone``), ``griha plan`` on one thread took 21.5 s and
-            peaked at 1.26 GB with 1024, 25.9 s and 3.2 GB at full size (area MAPE 4.98
-            against 4.61 %; one floor, within the spread of a rerun of a recipe).
+            at its own size. The benchmark's 5-room offices floor written at 3840 x 2880
+            (``python eval/bench.py --variant phone [--max-photo-side 0]``,
+            ``results/bench_phone{,_full}/bench.md``, 2 threads): photos to plan 12.3 s with
+            1024 against 21.5 s at full size, the benchmark process's peak memory 2.2
+            against 7.4 GB, area MAPE 4.39 against 4.51 % (true inputs 0.73 / 0.65 %); the
+            6 test captures at that size (``eval/capture_variants.py --variants phone``)
+            3.96 % area with 1024 against 3.74 % for the same captures at 320 x 240.
         ceiling_pull_in: with ``ceiling_rescue``, also move floor points that lie beyond the
             wall the ceiling shows by more than this relative distance back onto it (a wall's
             foot cannot be behind the wall); None (default): never. Measured worse with the
