@@ -568,8 +568,9 @@ class PlanOptions:
         max_photo_side: pixels; photos whose longer side is larger are downscaled to it
             (aspect ratio kept) as they load, with their intrinsics, door boxes, depth and
             layout maps (:mod:`griha.io.scaled`); the networks and the geometry then work at
-            that size, and ``--dump`` maps come back at the photos' size. None: every photo
-            at its own size. The benchmark's 5-room offices floor written at 3840 x 2880
+            that size (``--dump`` writes layout maps and door boxes back at the photos' size,
+            depth maps at that size, which the contract allows). None: every photo at its
+            own size. The benchmark's 5-room offices floor written at 3840 x 2880
             (``python eval/bench.py --variant phone [--max-photo-side 0]``,
             ``results/bench_phone{,_full}/bench.md``, 2 threads): photos to plan 12.3 s with
             1024 against 21.5 s at full size, the benchmark process's peak memory 2.2

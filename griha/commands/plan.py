@@ -21,6 +21,17 @@ import numpy as np
 HELP = "make a floor plan from a capture"
 
 
+
+def _photo_side(text: str) -> int:
+    """``--max-photo-side``: 0 (off) or at least 16 pixels."""
+    try:
+        v = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected whole pixels, got {text!r}") from None
+    if v != 0 and v < 16:
+        raise argparse.ArgumentTypeError(f"expected 0 (off) or at least 16 pixels, got {v}")
+    return v
+
 def configure(parser: argparse.ArgumentParser) -> None:
     """Add the command's arguments."""
     parser.add_argument("capture", type=Path,
@@ -110,10 +121,11 @@ def configure(parser: argparse.ArgumentParser) -> None:
     g.add_argument("--upright", action=argparse.BooleanOptionalAction, default=True,
                    help="turn photos stored sideways or upside down upright by their poses' "
                         "gravity before anything looks at them (default: on)")
-    g.add_argument("--max-photo-side", type=int, default=1024, metavar="PIXELS",
+    g.add_argument("--max-photo-side", type=_photo_side, default=1024, metavar="PIXELS",
                    help="photos whose longer side is larger are planned downscaled to it "
-                        "(a phone's 12 MP photos: 1024 x 768); dumps come back at the photos' "
-                        "size; 0: every photo at its own size (default: 1024)")
+                        "(a phone's 12 MP photos: 1024 x 768); dumped layout maps and door "
+                        "boxes come back at the photos' size; 0: every photo at its own size "
+                        "(default: 1024)")
 
 
 # ----------------------------------------------------------------------------- outputs

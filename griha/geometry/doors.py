@@ -197,7 +197,7 @@ def door_foot_offset(
     camera_height: float, polygon: ArrayLike, side: int, *, image_size: tuple[int, int],
     cut_margin: float = 1.5,
 ) -> float | None:
-    """How far from the wall it is placed on a door box's bottom row meets the floor, metres.
+    """Signed distance in metres from its wall to where a door box's bottom row meets the floor.
 
     A door stands in its wall and reaches the floor, so the lowest point of its leaf in the
     photo, somewhere on the box's bottom row, is a point of its foot on the wall's line. The

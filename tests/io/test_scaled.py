@@ -128,3 +128,13 @@ def test_inputs_made_from_another_view_are_refused(double):
     view.stage1_key = first.inputs.stage1_key
     again = make_plan(big, options=opts, inputs=view)
     assert again.plan.rooms[0].area == pytest.approx(first.plan.rooms[0].area, rel=0.005)
+
+
+def test_a_tiny_max_photo_side_is_refused_by_the_command(double, tmp_path, capsys):
+    from griha.cli import main
+
+    with pytest.raises(SystemExit) as exc:
+        main(["plan", str(double[1]), "--out", str(tmp_path / "o"), "--max-photo-side", "5"])
+    assert exc.value.code == 2
+    assert "--max-photo-side: expected 0 (off) or at least 16 pixels, got 5" in (
+        capsys.readouterr().err)
