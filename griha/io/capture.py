@@ -227,13 +227,21 @@ class Capture:
         """Absolute path of a file named relative to the capture folder."""
         return self.root / relative
 
-    def load_image(self, frame: Frame) -> NDArray[np.uint8]:
-        """(H, W, 3) RGB uint8 image of ``frame``."""
+    def load_image(self, frame: Frame, *, draft: tuple[int, int] | None = None
+                   ) -> NDArray[np.uint8]:
+        """(H, W, 3) RGB uint8 image of ``frame``.
+
+        ``draft``: ``(width, height)``; a JPEG is then decoded at the smallest of its
+        built-in reductions (1/2, 1/4, 1/8) that is still at least that large (Pillow's
+        ``draft``), for a caller that downscales it anyway; other formats at full size.
+        """
         from PIL import Image, UnidentifiedImageError
 
         path = self.path(frame.image)
         try:
             with Image.open(path) as im:
+                if draft is not None and im.format == "JPEG":
+                    im.draft("RGB", tuple(int(v) for v in draft))
                 if im.mode.startswith("I"):  # 16- or 32-bit grey: Pillow's RGB would clip
                     return _grey_to_rgb8(np.asarray(im), im.mode)
                 return np.asarray(im.convert("RGB"))

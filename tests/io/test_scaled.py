@@ -138,3 +138,18 @@ def test_a_tiny_max_photo_side_is_refused_by_the_command(double, tmp_path, capsy
     assert exc.value.code == 2
     assert "--max-photo-side: expected 0 (off) or at least 16 pixels, got 5" in (
         capsys.readouterr().err)
+
+
+def test_jpeg_photos_are_decoded_reduced_and_match_a_full_decode(double, tmp_path):
+    """A JPEG at 320 x 240 seen at 80 px: decoded at 1/4 by the JPEG decoder itself, within a
+    few grey levels of the full decode resized by area."""
+    import cv2
+
+    jpg = read_capture(write_variant(double[1], tmp_path / "jpeg", "jpeg"))
+    f = jpg.frames[0]
+    assert f.image.endswith((".jpg", ".jpeg"))
+    assert jpg.load_image(f, draft=(80, 60)).shape == (60, 80, 3)  # 1/4 of 320 x 240
+    view = scaled_capture(jpg, 80)
+    got = view.load_image(view.frame(f.id)).astype(np.float64)
+    ref = cv2.resize(jpg.load_image(f), (80, 60), interpolation=cv2.INTER_AREA)
+    assert got.shape == (60, 80, 3) and np.abs(got - ref).mean() < 4.0
