@@ -676,6 +676,10 @@ class PlanOptions:
             4.03 / 5.66 % with 0.1 (classrooms / offices / labs; 0.05: 5.32 / 4.03 / 5.72),
             although the rooms' measured heights got closer to the truth (labs train, 10
             captures: mean absolute error 0.100 -> 0.068 m, a one-off): mixed, so off.
+            Rechecked with the pipeline of 2026-12-25 (``--splits none --bench
+            data/generated/{select20,heldout30}/320x240`` and ``--splits train val``,
+            ``results/model_plans_ceiling_storey_*.md``): 0.1 takes labs -0.02 / -0.52 /
+            -0.24 points and classrooms -0.74 / +0.12 / +0.33: mixed again, off.
         ceiling_depth_check: floor-plane, where the room's ceiling height is measured: a
             floor/ceiling pair whose foot the photo's depth map shows on furniture (the
             pixels just above the wall-floor boundary more than ``ceiling_depth_tolerance``
