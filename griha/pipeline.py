@@ -2408,7 +2408,7 @@ def solve_rooms(
 
 
 def _foot_on_wall(box, K, t, q, height: float, polygon, side: int,
-                  image_size: tuple[int, int], opts: PlanOptions) -> bool:
+                  image_size: tuple[int, int], cut_margin: float, opts: PlanOptions) -> bool:
     """Whether a door box's foot meets the floor near the wall it was placed on.
 
     Within ``opts.door_foot_in`` in front of it and ``opts.door_foot_out`` beyond it; True
@@ -2417,7 +2417,7 @@ def _foot_on_wall(box, K, t, q, height: float, polygon, side: int,
     if opts.door_foot_in is None and opts.door_foot_out is None:
         return True
     off = door_foot_offset(box, K, t, q, height, polygon, side, image_size=image_size,
-                           cut_margin=max(1.5, opts.door_cut_margin * image_size[0]))
+                           cut_margin=cut_margin)
     if off is None:
         return True
     return not ((opts.door_foot_in is not None and off < -opts.door_foot_in)
@@ -2469,24 +2469,26 @@ def place_doors(
                 if opts.register_doors and own:
                     dx, dy = photo_offset(own, rep.polygon, theta)
                     t = t + np.array([dx, 0.0, -dy])
+            size = (f.intrinsics.width, f.intrinsics.height)
+            margin = max(1.5, opts.door_cut_margin * size[0])
+            # the camera height the foot checks meet the floor with (None: this photo's boxes
+            # are not checked)
+            foot_height = (o.height if method == "floorplane" and checked and o is not None
+                           and (opts.door_foot_frames == "all" or f.kind == "corner") else None)
             for det in inputs.doors.get(f.id, []):
-                size = (f.intrinsics.width, f.intrinsics.height)
                 if method == "paper":
                     height = (inputs.floor_y + 1.0) if inputs.floor_y is not None else t[1]
                     e = place_door_ratio(det["box"], K, t, q, rep.polygon, height=height,
                                          frame=f.id, image_size=size)
                 else:
                     e = place_door_rays(det["box"], K, t, q, rep.polygon, frame=f.id,
-                                        image_size=size,
-                                        cut_margin=max(1.5, opts.door_cut_margin * size[0]))
+                                        image_size=size, cut_margin=margin)
                 if e is None:
                     rep.warnings.append(f"{f.id}: a door box could not be placed on a wall")
                 elif not (opts.door_corner_cut or f.kind != "corner" or not e.truncated):
                     continue
-                elif method == "floorplane" and checked and o is not None and (
-                        o.height is not None) and (
-                        opts.door_foot_frames == "all" or f.kind == "corner") and not _foot_on_wall(
-                        det["box"], K, t, q, o.height, rep.polygon, e.side, size, opts):
+                elif foot_height is not None and not _foot_on_wall(
+                        det["box"], K, t, q, foot_height, rep.polygon, e.side, size, margin, opts):
                     rep.warnings.append(f"{f.id}: a door box whose foot is off its wall "
                                         f"{[round(float(x)) for x in det['box']]} places no door")
                 else:
@@ -2509,12 +2511,16 @@ def planning_view(capture: Capture, options: PlanOptions | None = None) -> Captu
     :func:`make_plan` (true layouts, say) and passed to it must be made from this view, at
     its sizes; ``capture`` itself when nothing changes.
     """
-    opts = options if options is not None else PlanOptions()
+    return _planning_views(capture, options if options is not None else PlanOptions())[1]
+
+
+def _planning_views(capture: Capture, opts: PlanOptions) -> tuple[Capture, Capture]:
+    """``(upright, planned)``: the capture turned upright, then also downscaled."""
     if opts.upright:
         from griha.io.upright import upright_capture
 
         capture = upright_capture(capture)
-    return scaled_capture(capture, opts.max_photo_side)
+    return capture, scaled_capture(capture, opts.max_photo_side)
 
 
 def make_plan(
@@ -2556,9 +2562,8 @@ def make_plan(
     """
     t_start = time.perf_counter()
     opts = (options or PlanOptions()).resolved(method, layout, depth)
-    upright = planning_view(capture, replace(opts, max_photo_side=None))
+    upright, capture = _planning_views(capture, opts)
     turns = dict(getattr(upright, "turns", {}))
-    capture = scaled_capture(upright, opts.max_photo_side)
     sizes = {f.id: (f.intrinsics.width, f.intrinsics.height)
              for f, g in zip(capture.frames, upright.frames, strict=True) if f is not g}
     key = stage1_key(method, depth, layout, doors, opts, weights)

@@ -92,17 +92,6 @@ def _box_cut(box, width: int, margin: float = 1.5) -> tuple[bool, bool]:
     return u0 <= margin, u1 >= width - margin
 
 
-def _vertical_vanishing_point(K: ArrayLike, rotation: ArrayLike) -> tuple[float, float] | None:
-    """Pixel ``(u, v)`` where the images of the world's vertical lines meet (None: parallel)."""
-    from griha.geometry.camera import OPENCV_TO_ARCORE, quat_to_matrix
-
-    up_cv = OPENCV_TO_ARCORE @ (quat_to_matrix(rotation).T @ np.array([0.0, 1.0, 0.0]))
-    vp = np.asarray(K, dtype=np.float64) @ up_cv
-    if abs(vp[2]) < 1e-9:
-        return None
-    return float(vp[0] / vp[2]), float(vp[1] / vp[2])
-
-
 def _jamb_row(u: float, v0: float, v1: float, inward: float, K: ArrayLike,
               rotation: ArrayLike) -> float:
     """The box row at which a door jamb (a vertical line) touches the box edge ``u``.
@@ -112,10 +101,13 @@ def _jamb_row(u: float, v0: float, v1: float, inward: float, K: ArrayLike,
     row is the one from which the jamb's image line stays inside the box (``inward`` is +1 for
     the left edge, -1 for the right one).
     """
-    vp = _vertical_vanishing_point(K, rotation)
-    if vp is None:
+    from griha.geometry.camera import OPENCV_TO_ARCORE, quat_to_matrix
+
+    up_cv = OPENCV_TO_ARCORE @ (quat_to_matrix(rotation).T @ np.array([0.0, 1.0, 0.0]))
+    vp = np.asarray(K, dtype=np.float64) @ up_cv
+    if abs(vp[2]) < 1e-9:
         return 0.5 * (v0 + v1)  # verticals are parallel in the image
-    vpu, vpv = vp
+    vpu, vpv = vp[0] / vp[2], vp[1] / vp[2]
     for row, other in ((v0, v1), (v1, v0)):
         if abs(vpv - row) < 1e-9:
             continue

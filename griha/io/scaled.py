@@ -61,18 +61,19 @@ class ScaledCapture(Capture):
         return cv2.resize(a, size, interpolation=cv2.INTER_NEAREST if nearest
                           else cv2.INTER_AREA)
 
-    def load_image(self, frame: Frame) -> NDArray[np.uint8]:
+    def load_image(self, frame: Frame, *, draft: tuple[int, int] | None = None
+                   ) -> NDArray[np.uint8]:
         """(H, W, 3) RGB uint8 image of ``frame`` at the working size.
 
-        A JPEG read straight from its file is decoded at a reduced size no smaller than the
-        working size (:meth:`Capture.load_image`'s ``draft``), then resized by pixel area.
+        ``draft`` is ignored: the image is no larger than the working size already.
+
+        A JPEG is decoded at a reduced size no smaller than the working size
+        (:meth:`Capture.load_image`'s ``draft``), then resized by pixel area.
         """
         assert self.source is not None
-        src = self._source_frame(frame)
-        if type(self.source) is Capture:  # a view (turned photos) decodes in full
-            size = (frame.intrinsics.width, frame.intrinsics.height)
-            return self._resized(self.source.load_image(src, draft=size), frame, False)
-        return self._resized(self.source.load_image(src), frame, False)
+        size = (frame.intrinsics.width, frame.intrinsics.height)
+        image = self.source.load_image(self._source_frame(frame), draft=size)
+        return self._resized(image, frame, False)
 
     def load_depth(self, frame: Frame) -> NDArray[np.float32]:
         """(H, W) Z depth of ``frame`` in metres at the working size (0 where unknown)."""

@@ -35,9 +35,16 @@ class UprightCapture(Capture):
 
     turns: dict[str, int] = field(default_factory=dict)
 
-    def load_image(self, frame: Frame) -> NDArray[np.uint8]:
-        """(H, W, 3) RGB uint8 image of ``frame``, upright."""
-        return turn_raster(super().load_image(frame), self.turns.get(frame.id, 0))
+    def load_image(self, frame: Frame, *, draft: tuple[int, int] | None = None
+                   ) -> NDArray[np.uint8]:
+        """(H, W, 3) RGB uint8 image of ``frame``, upright.
+
+        ``draft``: the upright size a JPEG may be decoded down to (:meth:`Capture.load_image`).
+        """
+        k = self.turns.get(frame.id, 0)
+        if draft is not None and k % 2:
+            draft = (draft[1], draft[0])  # the file is stored turned
+        return turn_raster(super().load_image(frame, draft=draft), k)
 
     def load_depth(self, frame: Frame) -> NDArray[np.float32]:
         """(H, W) Z depth in metres of ``frame``, upright (see :meth:`Capture.load_depth`)."""
