@@ -38,7 +38,7 @@ def _parse_post(text: str) -> tuple[str, dict[str, float]]:
     ('anchor', {'ceiling_anchor': 0.5})
     """
     known = ("type_fit_weight", "floor_anchor", "ceiling_anchor", "floor_huber_low",
-             "anchor_radius", "anchor_min")
+             "anchor_radius", "anchor_min", "edge_snap", "edge_snap_ceiling")
     name, _, spec = text.partition(":")
     out = {}
     for item in filter(None, spec.split(",")):
@@ -172,7 +172,8 @@ def main() -> int:
     parser.add_argument("--post", action="append", default=None, metavar="NAME:KEY=VALUE,...",
                         help="post-processing variant: LayoutPredictor's type_fit_weight, "
                              "floor_anchor, ceiling_anchor, floor_huber_low, anchor_radius, "
-                             "anchor_min (repeat for several; default: the predictor's own)")
+                             "anchor_min, edge_snap, edge_snap_ceiling (repeat for several; "
+                             "default: the predictor's own)")
     parser.add_argument("--depth", choices=["model", "capture", "flat"], default="model",
                         help="what a depth-input network is fed: the depth network's maps, "
                              "the frames' depth files, or a constant map (its depth channel "

@@ -134,7 +134,8 @@ class PipelineError(RuntimeError):
 #: PlanOptions field -> the layout predictor's post-processing attribute it sets.
 _LAYOUT_POST = {"layout_type_fit": "type_fit_weight", "layout_floor_anchor": "floor_anchor",
                 "layout_ceiling_anchor": "ceiling_anchor",
-                "layout_floor_huber_low": "floor_huber_low", "layout_map_offset": "map_offset"}
+                "layout_floor_huber_low": "floor_huber_low", "layout_map_offset": "map_offset",
+                "layout_edge_snap": "edge_snap", "layout_edge_snap_ceiling": "edge_snap_ceiling"}
 
 
 @dataclass(frozen=True)
@@ -156,6 +157,13 @@ class PlanOptions:
             ``floorplane``, off for ``paper``.
         refine_corners: Algorithm 1 refits each wall line to its points after k-means (see
             :func:`griha.geometry.corners.corner_from_boundary`).
+        paper_floor_check: paper: a wall-floor boundary point is dropped where the depth of
+            its floor pixel puts it more than this share of the camera's height above the
+            floor (the height from the depth of the photo's floor pixels,
+            :func:`~griha.geometry.projection.camera_height_from_depth`; see
+            :func:`~griha.geometry.projection.backproject_floor_edges`). Behind furniture a
+            layout's floor pixel sees the furniture's front, and Algorithm 1's k-means then
+            puts the corner there. None (default): the paper as published, every point.
         use_door_photos: floor-plane: door photos' boundaries also support walls.
         collinear_tolerance: metres; sides closer than this are snapped collinear.
         boundary_tolerance: metres; corners this close to the hull are aligned to it.
@@ -493,6 +501,21 @@ class PlanOptions:
             the plans (area 3.90 / 3.74 / 5.00 -> 3.94 / 3.78 / 5.22 %, and 4.51 / 3.86 / 4.91
             % at 0.5, ``results/model_plans_map_offset_trainval.md``), so None: the predictor's
             default, 0.
+        layout_edge_snap: the layout predictor's ``edge_snap``: map pixels within which each
+            wall's fitted floor line moves onto the photo's own edge between floor and not
+            floor (:func:`griha.models.layout_post.snap_to_edges`); None: the predictor's
+            default, 0 (off). On the selection set (20 floors per preset, ``python
+            eval/model_plans.py --splits none --bench data/generated/select20/320x240
+            --variant default --variant s25:layout_edge_snap=2.5``) area MAPE, paired, +0.23
+            +- 0.47 / -0.20 +- 0.19 / +0.59 +- 0.47 points at 2.5 and -0.09 / +0.11 / +0.02 at
+            1.5 (classrooms / offices / labs), the rooms' mean signed area +1.5 / +0.8 / +1.4
+            -> +2.3 / +1.3 / +2.4 %: the back end's choices that favour the farthest run of a
+            wall (``wall_photo_offset="outer"``) were made for the network's lines, which lie
+            about a pixel low; with ``wall_photo_offset="mean"`` too, -0.32 / +0.08 / -0.11
+            against the default (``mean`` alone -0.44 / +0.28 / -0.27). Off.
+        layout_edge_snap_ceiling: the same for the ceiling lines (``edge_snap_ceiling``):
+            +0.09 / -0.01 / -0.07 points at 1.5, +0.39 / +0.13 / -0.07 at 2.5 on the
+            selection set. Off.
         floor_depth_sigma: floor-plane with the floor calibration: metres, the error assumed
             of a room's floor offset measured from the depth maps (the median over its photos
             of the camera height minus the height the depth of its floor pixels shows,
@@ -781,6 +804,7 @@ class PlanOptions:
     boundary: bool | None = None
     shared_walls: bool | None = None
     refine_corners: bool = True
+    paper_floor_check: float | None = None
     use_door_photos: bool = True
     collinear_tolerance: float = 0.02
     boundary_tolerance: float = 0.1
@@ -860,6 +884,8 @@ class PlanOptions:
     layout_ceiling_anchor: float | None = None
     layout_floor_huber_low: float | None = None
     layout_map_offset: float | None = None
+    layout_edge_snap: float | None = None
+    layout_edge_snap_ceiling: float | None = None
 
     def resolved(self, method: str, layout: str | None = None,
                  depth: str | None = None) -> PlanOptions:
@@ -886,7 +912,7 @@ class PlanOptions:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
                 raise ValueError(f"PlanOptions.{name}: expected a number >= 0, got {v!r}")
-        for name in (*_LAYOUT_POST, "ceiling_refine_guard"):
+        for name in (*_LAYOUT_POST, "ceiling_refine_guard", "paper_floor_check"):
             v = getattr(self, name)
             if v is not None and not (isinstance(v, (int, float)) and np.isfinite(v) and v >= 0):
                 raise ValueError(f"PlanOptions.{name}: expected a number >= 0 or None, "
@@ -1682,10 +1708,20 @@ def observe_frames(
         else:
             d = inputs.depths[f.id]
             edges = floor_boundary_edges(lab, "4")
+            height = None
+            if edges and options.paper_floor_check is not None:
+                height = _camera_heights(
+                    capture, {f.id: lab}, {f.id: d},
+                    "mode" if inputs.sources.get("depth") == "oracle" else "top")[f.id]
+                if height is None:
+                    o.warnings.append(f"{f.id}: too few floor pixels with depth for the "
+                                      "floor check (paper_floor_check); its points unchecked")
             if edges:
                 fl = np.concatenate([e[0] for e in edges.values()])
                 ed = np.concatenate([e[1] for e in edges.values()])
-                xy, ok = backproject_floor_edges(fl, ed, d, K, t, q)
+                xy, ok = backproject_floor_edges(
+                    fl, ed, d, K, t, q, camera_height=height,
+                    height_tolerance=options.paper_floor_check or 0.0)
                 o.points, key = xy[ok], ed[ok, 0]
             else:
                 o.points, key = np.zeros((0, 2)), np.zeros(0)

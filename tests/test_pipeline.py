@@ -213,6 +213,36 @@ def test_ablation_switches_change_the_steps(lshape):
     assert ours.options.boundary is False and ours.options.shared_walls is True
 
 
+def test_paper_floor_check_drops_boundary_points_on_furniture(square, tmp_path):
+    """A cabinet in front of a wall: the layout still shows the empty room, but the depth of
+    the floor pixels under its boundary is the cabinet's front. Algorithm 1 then puts the
+    wall there; the floor check leaves those points out."""
+    from griha.geometry.runs import floor_upper_boundary
+    from griha.io import read_depth_png, write_depth_png
+
+    root = tmp_path / "cap"
+    shutil.copytree(square, root)
+    capture = read_capture(root)
+    frame = capture.frames[0]
+    lab = capture.load_layout(frame)
+    depth = read_depth_png(root / frame.depth)
+    # the cabinet covers the floor pixels under the outer half of the boundary of the
+    # frame's left wall, for 12 rows below it: the wall's foot at depth Z seen at 0.6 Z
+    pts = floor_upper_boundary(lab)
+    left = pts[pts[:, 0] < pts[np.argmin(pts[:, 1]), 0] - 4]
+    for u, v in left[: len(left) // 2].astype(int):
+        r = int(v + 0.5)
+        depth[r:r + 12, u] = 0.6 * depth[r, u]
+    write_depth_png(root / frame.depth, depth)
+    capture = read_capture(root)
+    plain = _score(make_plan(capture, method="paper"), root)
+    checked = make_plan(capture, method="paper", options=PlanOptions(paper_floor_check=0.07))
+    assert plain.area_mape > 4.0  # 6.0 % here
+    assert _score(checked, root).area_mape < 0.5
+    with pytest.raises(ValueError, match="paper_floor_check"):
+        make_plan(capture, method="paper", options=PlanOptions(paper_floor_check=-0.1))
+
+
 def test_reused_inputs_give_the_same_plan_and_are_checked(lshape, monkeypatch):
     """Ablations of the later stages reuse stage 1 (no file read again); inputs made with
     options that stage 1 reads differently are refused."""

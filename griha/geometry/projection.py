@@ -186,7 +186,8 @@ def camera_height_from_depth(
 
 def backproject_floor_edges(
     floor_uv: ArrayLike, edge_uv: ArrayLike, depth: NDArray[np.floating], K: ArrayLike,
-    translation: ArrayLike, rotation: ArrayLike,
+    translation: ArrayLike, rotation: ArrayLike, *, camera_height: float | None = None,
+    height_tolerance: float = 0.07,
 ) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
     """Plan points of wall-floor boundary edges from the depth of their floor pixels.
 
@@ -204,9 +205,29 @@ def backproject_floor_edges(
         K: (3, 3) intrinsics.
         translation: (3,) camera centre (world, metres).
         rotation: (4,) camera-to-world quaternion.
+        camera_height: metres above the floor (e.g. from the depth of the photo's floor
+            pixels, :func:`camera_height_from_depth`); given, a floor pixel whose depth puts
+            it more than ``height_tolerance * camera_height`` above the floor is invalid: the
+            layout shows the empty room, so behind furniture its floor pixel sees the
+            furniture's front, which would put the wall's foot there. None: no check (the
+            paper).
+        height_tolerance: relative to ``camera_height`` (the test is scale-free: a depth map
+            off in scale moves the camera height and the pixel's height together).
 
     Returns:
         ``(xy, valid)``: (N, 2) plan points in metres (NaN where invalid) and the (N,) mask.
+
+    >>> K = np.array([[100.0, 0, 50], [0, 100, 50], [0, 0, 1]])
+    >>> q = (0.0, 0.0, 0.0, 1.0)            # looking along -Z (ARCore), level
+    >>> fl, ed = np.array([[50, 80], [50, 80]]), np.array([[50.0, 79.5], [50.0, 79.5]])
+    >>> depth = np.zeros((100, 100)); depth[80, 50] = 1.5 / 0.3   # the floor, 1.5 m below
+    >>> backproject_floor_edges(fl[:1], ed[:1], depth, K, (0, 1.5, 0), q,
+    ...                         camera_height=1.5)[1].tolist()
+    [True]
+    >>> depth[80, 50] = 3.0                  # a cabinet's front 0.6 m above the floor
+    >>> backproject_floor_edges(fl[:1], ed[:1], depth, K, (0, 1.5, 0), q,
+    ...                         camera_height=1.5)[1].tolist()
+    [False]
     """
     f = np.asarray(floor_uv).reshape(-1, 2)
     e = np.asarray(edge_uv, dtype=np.float64).reshape(-1, 2)
@@ -217,6 +238,8 @@ def backproject_floor_edges(
     with np.errstate(divide="ignore", invalid="ignore"):
         Ze = Zf * dy_f / dy_e
     valid = np.isfinite(Ze) & (Zf > 0) & (Ze > 0) & (dy_e < 0)
+    if camera_height is not None:
+        valid &= -Zf * dy_f >= (1.0 - height_tolerance) * camera_height
     cam = opencv_to_arcore(pixel_to_opencv(e, np.where(valid, Ze, 1.0), K))
     xy = world_to_plan(camera_to_world(cam, translation, rotation))
     xy[~valid] = np.nan

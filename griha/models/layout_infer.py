@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from griha.data.resample import ASPECTS, fit_size
 from griha.models import ModelUnavailableError, batches_by_size, default_weights
-from griha.models.layout_post import FittedLayout, fit_layout, select_layout
+from griha.models.layout_post import FittedLayout, fit_layout, select_layout, snap_to_edges
 
 __all__ = ["LayoutPredictor", "LayoutPrediction"]
 
@@ -68,6 +68,10 @@ class LayoutPredictor:
         map_offset: the network's maps' pixels by which its lines lie below (and, without
             ``flip_tta``, to the right of) the photo's content; the label maps are drawn with
             the lines moved back by it (:meth:`FittedLayout.label_map`).
+        edge_snap: map pixels; each wall's fitted floor line is moved onto the photo's own
+            edge within this distance of it, where the photo shows one
+            (:func:`griha.models.layout_post.snap_to_edges`); 0: off.
+        edge_snap_ceiling: the same for the ceiling lines.
         depth_input: the network's last input channel is depth
             (:func:`griha.data.layout.depth_channel`): :meth:`predict_full` takes each photo's
             depth map, or runs the depth network on the photos where none is given.
@@ -97,6 +101,8 @@ class LayoutPredictor:
         anchor_radius: float = 12.0,
         anchor_min: float = 0.3,
         map_offset: float = 0.0,
+        edge_snap: float = 0.0,
+        edge_snap_ceiling: float = 0.0,
         depth_input: bool = False,
         depth_weights: str | Path | None = None,
         aspect: str = "stretch",
@@ -108,7 +114,9 @@ class LayoutPredictor:
                             ("floor_huber_low", floor_huber_low),
                             ("anchor_radius", anchor_radius),
                             ("anchor_min", anchor_min),
-                            ("map_offset", map_offset)):  # fmt: skip
+                            ("map_offset", map_offset),
+                            ("edge_snap", edge_snap),
+                            ("edge_snap_ceiling", edge_snap_ceiling)):  # fmt: skip
             if not (isinstance(value, int | float) and np.isfinite(value) and value >= 0):
                 raise ValueError(f"{name} must be a number >= 0, got {value!r}")
         self.type_fit_weight = float(type_fit_weight)
@@ -118,6 +126,8 @@ class LayoutPredictor:
         self.anchor_radius = float(anchor_radius)
         self.anchor_min = float(anchor_min)
         self.map_offset = float(map_offset)
+        self.edge_snap = float(edge_snap)
+        self.edge_snap_ceiling = float(edge_snap_ceiling)
         self.flip_tta = flip_tta
         self.net = net.to(device).eval()
         self.input_size = (int(input_size[0]), int(input_size[1]))
@@ -244,6 +254,10 @@ class LayoutPredictor:
                 fitted = select_layout(boundary[k], probs[k], self.type_fit_weight, **anchor)
             else:
                 fitted = fit_layout(boundary[k], None, **anchor)
+            snap = {"floor": self.edge_snap, "ceiling": self.edge_snap_ceiling}
+            for surface, radius in snap.items():
+                if radius > 0:
+                    fitted = snap_to_edges(fitted, im, radius, (surface,), offset, sides=True)
             out.append(LayoutPrediction(fitted.label_map(im.shape[:2], offset), boundary[k],
                                         corner[k], probs[k], fitted))  # fmt: skip
         return out

@@ -51,6 +51,7 @@ __all__ = [
     "fit_score",
     "floor_line_support",
     "select_layout",
+    "snap_to_edges",
     "surfaces_from_maps",
 ]
 
@@ -494,3 +495,152 @@ def select_layout(
             best, best_score = lay, logp + fit_weight * iou
     best.extra["type_scores"] = scores
     return best
+
+
+def _bilinear(a: NDArray, u: NDArray, v: NDArray) -> NDArray:
+    """``a`` (H, W, C) sampled bilinearly at ``(u, v)`` (any equal shapes), clamped to the image."""
+    h, w = a.shape[:2]
+    u = np.clip(u, 0.0, w - 1.000001)
+    v = np.clip(v, 0.0, h - 1.000001)
+    u0, v0 = np.floor(u).astype(np.int64), np.floor(v).astype(np.int64)
+    du, dv = (u - u0)[..., None], (v - v0)[..., None]
+    return ((a[v0, u0] * (1 - du) + a[v0, u0 + 1] * du) * (1 - dv)
+            + (a[v0 + 1, u0] * (1 - du) + a[v0 + 1, u0 + 1] * du) * dv)
+
+
+def snap_to_edges(
+    layout: FittedLayout,
+    image: NDArray[np.uint8],
+    radius: float,
+    surfaces: tuple[str, ...] = ("floor",),
+    offset: tuple[float, float] = (0.0, 0.0),
+    scale: int = 2,
+    contrast: float = 2.0,
+    step: float = 0.5,
+    margin: float = 3.0,
+    min_columns: int = 12,
+    sides: bool = False,
+) -> FittedLayout:
+    """Move each wall's floor (and ceiling) line onto the photo's own edge near it.
+
+    The network's maps are coarse (its input is a fraction of the photo), and a line fitted
+    to them lies a pixel or two from the wall's foot in the photo. Where the foot is in
+    view, the photo shows it as an edge between the wall's colour and the floor's, straight
+    along the wall. For each wall, the line's two ends are shifted across it by up to
+    ``radius`` map pixels (both ends independently, in steps of ``step`` photo pixels at the
+    refinement size); each candidate scores the norm of the colour gradient across the line,
+    averaged along it per channel first (so an edge keeps its sign along the wall, while
+    furniture edges that cross the line, or change sign, average out). The best candidate is
+    kept when it scores ``contrast`` times the median over all candidates (a distinct edge,
+    not texture) and neither end is at the farthest shift (an edge that peaks inside the
+    window, not one beyond it or a slope of shading); otherwise the line stays.
+
+    The photo is read at ``scale`` times the maps' size (area-resampled, so photos of any
+    size behave alike), blurred by one pixel there.
+
+    Args:
+        layout: a fitted layout (lines in the maps' pixel coordinates).
+        image: (H, W, 3) uint8 RGB photo the maps were predicted from.
+        radius: map pixels; the farthest either end of a line moves.
+        surfaces: which lines to move: ``"floor"``, ``"ceiling"``.
+        offset: ``(du, dv)`` map pixels by which the lines lie right of and below the
+            photo's content (:meth:`FittedLayout.label_map`'s).
+        scale: refinement size over map size.
+        contrast: the best candidate's score over the median candidate's, at least.
+        step: shift step, pixels at the refinement size.
+        margin: refinement pixels left out at each end of a wall (the blurred junctions).
+        min_columns: walls with fewer columns at the refinement size keep their lines.
+        sides: choose the candidate by colour instead of by edge strength: the one whose
+            near side (1.5 px towards the floor, or the ceiling) has the colour of the
+            surface (the median of a band 6-14 px beyond the line) and whose far side differs
+            most from it. A skirting board's top edge is as strong as the wall's foot below
+            it, and a tiled floor's seams run parallel to the wall; by colour the foot is the
+            edge between floor and not floor. The strength test still applies.
+
+    Returns:
+        A new layout with the moved lines (``extra["snapped"]`` lists ``(surface, wall,
+        shift_left, shift_right)`` in map pixels for each moved line).
+    """
+    import cv2
+
+    if radius <= 0:
+        return layout
+    im = np.asarray(image)
+    if im.ndim != 3 or im.shape[2] != 3:
+        raise ValueError(f"image must be (H, W, 3), got {im.shape}")
+    mh, mw = layout.map_size
+    rh, rw = int(mh * scale), int(mw * scale)
+    small = cv2.resize(im, (rw, rh), interpolation=cv2.INTER_AREA).astype(np.float32)
+    small = cv2.GaussianBlur(small, (0, 0), 1.0)
+    gu = cv2.Sobel(small, cv2.CV_32F, 1, 0, ksize=3) / 8.0
+    gv = cv2.Sobel(small, cv2.CV_32F, 0, 1, ksize=3) / 8.0
+    ou, ov = float(offset[0]), float(offset[1])
+
+    def to_ref(u, v):  # map coordinates -> refinement pixels
+        return (u - ou + 0.5) * scale - 0.5, (v - ov + 0.5) * scale - 0.5
+
+    def to_map(u, v):
+        return (u + 0.5) / scale - 0.5 + ou, (v + 0.5) / scale - 0.5 + ov
+
+    walls = layout.wall_lines
+    shifts = np.arange(-radius * scale, radius * scale + 1e-9, step)
+    dl, dr = np.meshgrid(shifts, shifts, indexing="ij")
+    out = {"floor": list(layout.floor_lines), "ceiling": list(layout.ceiling_lines)}
+    moved = []
+    for surface in surfaces:
+        if surface not in out:
+            raise ValueError(f"surfaces: expected 'floor' or 'ceiling', got {surface!r}")
+        lines = out[surface]
+        for i, line in enumerate(lines):
+            if line is None:
+                continue
+            m, c = line
+            # the wall's span along its line: between its wall-wall lines, inside the maps
+            lo, hi = -0.5, mw - 0.5
+            for j, side in ((i - 1, "left"), (i, "right")):
+                if 0 <= j < len(walls):
+                    a, b = walls[j]
+                    # u = a v + b and v = m u + c meet at u = (a c + b) / (1 - a m)
+                    if abs(1 - a * m) > 1e-9:
+                        x = (a * c + b) / (1 - a * m)
+                        lo, hi = (max(lo, x), hi) if side == "left" else (lo, min(hi, x))
+            (u0, _), (u1, _) = to_ref(lo, 0.0), to_ref(hi, 0.0)
+            u = np.arange(np.ceil(u0 + margin), np.floor(u1 - margin) + 1.0)
+            vm = m * np.array(to_map(u, 0.0)[0]) + c
+            v = to_ref(0.0, vm)[1]
+            inside = (v >= 1) & (v <= rh - 2) & (u >= 1) & (u <= rw - 2)
+            u, v = u[inside], v[inside]
+            if len(u) < min_columns:
+                continue
+            t = (u - u[0]) / max(u[-1] - u[0], 1.0)
+            slope = (v[-1] - v[0]) / max(u[-1] - u[0], 1.0)
+            n = np.array([-slope, 1.0]) / np.hypot(slope, 1.0)
+            vv = v[None, None, :] + dl[..., None] * (1 - t) + dr[..., None] * t  # (S, S, N)
+            uu = np.broadcast_to(u, vv.shape)
+            d = _bilinear(gu, uu, vv) * n[0] + _bilinear(gv, uu, vv) * n[1]  # (S, S, N, 3)
+            score = np.linalg.norm(d.mean(2), axis=-1)
+            pick = score
+            if sides:
+                # the surface's own colour, a band beyond the line on its side
+                away = 1.0 if surface == "floor" else -1.0
+                band = v[None, :] + away * np.arange(6.0, 15.0)[:, None]
+                ref = np.median(_bilinear(small, np.broadcast_to(u, band.shape), band)
+                                .reshape(-1, 3), axis=0)
+                near = _bilinear(small, uu, vv + away * 1.5).mean(2)   # (S, S, 3)
+                far = _bilinear(small, uu, vv - away * 1.5).mean(2)
+                pick = (np.linalg.norm(far - ref, axis=-1)
+                        - np.linalg.norm(near - ref, axis=-1))
+            k = np.unravel_index(int(np.argmax(pick)), pick.shape)
+            if (not score[k] > contrast * float(np.median(score))
+                    or (dl[k] == 0 and dr[k] == 0)
+                    or 0 in k or len(shifts) - 1 in k):  # a peak, not the window's edge
+                continue
+            va, vb = v[0] + dl[k], v[-1] + dr[k]
+            (ma, na), (mb, nb) = to_map(u[0], va), to_map(u[-1], vb)
+            m2 = (nb - na) / (mb - ma)
+            lines[i] = (float(m2), float(na - m2 * ma))
+            moved.append((surface, i, float(dl[k]) / scale, float(dr[k]) / scale))
+    res = FittedLayout(layout.room_type, list(walls), out["floor"], out["ceiling"],
+                       layout.map_size, dict(layout.extra))
+    res.extra["snapped"] = moved
+    return res

@@ -10,7 +10,7 @@ from PIL import Image
 from griha.cli import main as griha_main
 from griha.data.layout_box import box_room_labels
 from griha.data.layout_targets import layout_targets
-from griha.metrics.layout import lsun_corner_error, lsun_pixel_error
+from griha.metrics.layout import boundary_row_error, lsun_corner_error, lsun_pixel_error
 from griha.models import ModelUnavailableError
 from griha.models.layout_infer import LayoutPredictor
 from griha.models.layout_lines import manhattan_line_maps
@@ -21,6 +21,7 @@ from griha.models.layout_post import (
     fit_score,
     floor_line_support,
     select_layout,
+    snap_to_edges,
 )
 from griha.models.losses.layout import (
     LayoutLoss,
@@ -29,6 +30,7 @@ from griha.models.losses.layout import (
     weighted_bce,
 )
 from griha.models.nets.layoutnet import LayoutNet
+from griha.pipeline import PlanOptions
 
 H, W = 96, 128
 K = np.array([[0.8 * W, 0, (W - 1) / 2], [0, 0.8 * W, (H - 1) / 2], [0, 0, 1.0]])
@@ -171,6 +173,39 @@ def test_floor_huber_low_resists_a_hidden_foot():
     fit = fit_layout(b, t.room_type, floor_huber_low=0.5)
     assert fit.ceiling_lines == fit_layout(b, t.room_type).ceiling_lines
     assert off(fit_layout(t.boundaries, t.room_type, floor_huber_low=0.5).floor_lines[1]) < 0.5
+
+
+def test_snap_to_edges_puts_a_shifted_floor_line_back_on_the_photo_edge():
+    # the photo at twice the maps' size, one flat colour per surface
+    K2 = K.copy()
+    K2[:2] *= 2
+    K2[:2, 2] = [(2 * W - 1) / 2, (2 * H - 1) / 2]
+    big = box_room_labels(K2, (2 * H, 2 * W), (4.0, 5.0, 2.6), (2.0 + 1.2 * np.sin(np.pi / 4),
+                          1.4, -2.5 + 1.2 * np.cos(np.pi / 4)), np.pi / 4, 0.0)  # fmt: skip
+    colours = {1: (90, 80, 70), 2: (235, 235, 235), 3: (200, 180, 150), 4: (170, 160, 190)}
+    photo = np.zeros((2 * H, 2 * W, 3), np.uint8)
+    for label, rgb in colours.items():
+        photo[big == label] = rgb
+    t = layout_targets(box_view(np.pi / 4, 0.0), boundary_sigma=1.0)
+    ref = fit_layout(t.boundaries, t.room_type)
+    moved = fit_layout(t.boundaries, t.room_type)
+    moved.floor_lines = [(m, c + 1.0) for m, c in moved.floor_lines]  # one map pixel low
+
+    def err(lay):  # photo pixels, the foot against the photo's own
+        return boundary_row_error(lay.label_map((2 * H, 2 * W)), big)["mean_abs_px"]
+
+    snapped = snap_to_edges(moved, photo, 1.5)
+    assert [s[:2] for s in snapped.extra["snapped"]] == [("floor", 0), ("floor", 1)]
+    assert err(moved) > 1.5 and err(snapped) < 0.5 and err(ref) < 0.5
+    assert snapped.ceiling_lines == moved.ceiling_lines and snapped.wall_lines == moved.wall_lines
+    # no edge in a flat photo: nothing moves; radius 0 is off
+    flat = snap_to_edges(moved, np.full_like(photo, 128), 1.5)
+    assert flat.floor_lines == moved.floor_lines and flat.extra["snapped"] == []
+    assert snap_to_edges(moved, photo, 0.0) is moved
+    with pytest.raises(ValueError, match="surfaces"):
+        snap_to_edges(moved, photo, 1.0, ("walls",))
+    with pytest.raises(ValueError, match="layout_edge_snap"):
+        PlanOptions(layout_edge_snap=-1.0).resolved("floorplane", "model")
 
 
 def test_select_layout_keeps_the_type_the_maps_show():
