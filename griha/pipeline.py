@@ -163,7 +163,16 @@ class PlanOptions:
             :func:`~griha.geometry.projection.camera_height_from_depth`; see
             :func:`~griha.geometry.projection.backproject_floor_edges`). Behind furniture a
             layout's floor pixel sees the furniture's front, and Algorithm 1's k-means then
-            puts the corner there. None (default): the paper as published, every point.
+            puts the corner there. A photo left with fewer than 6 points or a quarter of its
+            points keeps them all, and so does one whose checked points give no corner (with a
+            warning). Table 3's 5 floors per preset (``python eval/tables.py -m
+            dataset=classrooms,offices,labs method=paper inputs=oracle,model
+            +options.paper_floor_check=0.07 results_dir=results/paper_floor_check``), area
+            MAPE classrooms / offices / labs: true depth and layouts 69.89 / 19.54 / 31.40 ->
+            2.91 / 10.02 / 28.70 % (no classroom lost; labs' benches line most walls), the
+            networks 32.88 / 19.31 / 36.17 -> 34.32 / 20.17 / 38.29 % (the depth network's
+            floor is too noisy for the test; 0.15: 33.65 / 20.15 / 36.14 %, a one-off). None
+            (default): the paper as published, every point.
         use_door_photos: floor-plane: door photos' boundaries also support walls.
         collinear_tolerance: metres; sides closer than this are snapped collinear.
         boundary_tolerance: metres; corners this close to the hull are aligned to it.
@@ -508,13 +517,14 @@ class PlanOptions:
             eval/model_plans.py --splits none --bench data/generated/select20/320x240
             --variant default --variant s25:layout_edge_snap=2.5``) area MAPE, paired, +0.23
             +- 0.47 / -0.20 +- 0.19 / +0.59 +- 0.47 points at 2.5 and -0.09 / +0.11 / +0.02 at
-            1.5 (classrooms / offices / labs), the rooms' mean signed area +1.5 / +0.8 / +1.4
-            -> +2.3 / +1.3 / +2.4 %: the back end's choices that favour the farthest run of a
-            wall (``wall_photo_offset="outer"``) were made for the network's lines, which lie
+            1.5 (classrooms / offices / labs; ``results/model_plans_edge_snap_select20.md``),
+            the rooms' mean signed area +1.5 / +0.8 / +1.4 -> +2.3 / +1.3 / +2.4 % at 2.5:
+            the back end's choices that favour the farthest run of a wall
+            (``wall_photo_offset="outer"``) were made for the network's lines, which lie
             about a pixel low; with ``wall_photo_offset="mean"`` too, -0.32 / +0.08 / -0.11
             against the default (``mean`` alone -0.44 / +0.28 / -0.27). Off.
         layout_edge_snap_ceiling: the same for the ceiling lines (``edge_snap_ceiling``):
-            +0.09 / -0.01 / -0.07 points at 1.5, +0.39 / +0.13 / -0.07 at 2.5 on the
+            +0.09 / +0.00 / +0.00 points at 1.5, +0.23 / -0.06 / +0.05 at 2.5 on the
             selection set. Off.
         floor_depth_sigma: floor-plane with the floor calibration: metres, the error assumed
             of a room's floor offset measured from the depth maps (the median over its photos
@@ -1716,25 +1726,39 @@ def observe_frames(
                 if height is None:
                     o.warnings.append(f"{f.id}: too few floor pixels with depth for the "
                                       "floor check (paper_floor_check); its points unchecked")
+            tries = []  # (points, their edges' u) to take the corner from, in order
             if edges:
                 fl = np.concatenate([e[0] for e in edges.values()])
                 ed = np.concatenate([e[1] for e in edges.values()])
-                xy, ok = backproject_floor_edges(
-                    fl, ed, d, K, t, q, camera_height=height,
-                    height_tolerance=options.paper_floor_check or 0.0)
-                o.points, key = xy[ok], ed[ok, 0]
-            else:
-                o.points, key = np.zeros((0, 2)), np.zeros(0)
+                if height is not None:
+                    xy, ok = backproject_floor_edges(
+                        fl, ed, d, K, t, q, camera_height=height,
+                        height_tolerance=options.paper_floor_check)
+                    tries.append((xy[ok], ed[ok, 0]))
+                xy, ok = backproject_floor_edges(fl, ed, d, K, t, q)
+                if height is not None and len(tries[0][0]) < max(6, 0.25 * ok.sum()):
+                    tries = []  # furniture along all its walls: too few points left
+                tries.append((xy[ok], ed[ok, 0]))
+            o.points, key = tries[0] if tries else (np.zeros((0, 2)), np.zeros(0))
             if len(o.points) < 6:
                 o.warnings.append(f"{f.id}: no wall-floor boundary visible; photo skipped")
             else:
-                try:
-                    o.corner = corner_from_boundary(
-                        o.points, key, refine=options.refine_corners,
-                        perpendicular=options.local,
-                    )
-                except ValueError as exc:
-                    o.warnings.append(f"{f.id}: no corner found ({exc}); photo skipped")
+                error, used = None, None
+                for k, (pts, key) in enumerate(tries):
+                    try:
+                        o.corner = corner_from_boundary(pts, key, refine=options.refine_corners,
+                                                        perpendicular=options.local)
+                    except ValueError as exc:
+                        error = error or exc
+                        continue
+                    o.points, used = pts, k
+                    break
+                if o.corner is None:
+                    o.warnings.append(f"{f.id}: no corner found ({error}); photo skipped")
+                elif height is not None and (len(tries) == 1 or used == 1):
+                    o.warnings.append(
+                        f"{f.id}: the floor check (paper_floor_check) left too few wall-floor "
+                        "points for a corner; the corner is the unchecked points'")
         obs[f.id] = o
     own_pairs = None  # pairs of the photos' own wall-floor boundaries (before fill or rescue)
     if method == "floorplane" and options.ceiling_level and options.floor == "calibrate":
