@@ -70,7 +70,11 @@ class LayoutPredictor:
             the lines moved back by it (:meth:`FittedLayout.label_map`).
         edge_snap: map pixels; each wall's fitted floor line is moved onto the photo's own
             edge within this distance of it, where the photo shows one
-            (:func:`griha.models.layout_post.snap_to_edges`); 0: off.
+            (:func:`griha.models.layout_post.snap_to_edges`); 0: off. On the synthetic test
+            split (``python eval/layout.py --post f25:edge_snap=2.5 ...``,
+            ``results/layout_edge_snap.md``) 2.5 for both lines took the corner error from
+            1.93 / 4.59 / 4.16 to 1.77 / 4.49 / 4.03 % (classrooms / labs / offices), but
+            the plans did not gain (``PlanOptions.layout_edge_snap``), so it is off.
         edge_snap_ceiling: the same for the ceiling lines.
         depth_input: the network's last input channel is depth
             (:func:`griha.data.layout.depth_channel`): :meth:`predict_full` takes each photo's
