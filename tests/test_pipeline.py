@@ -768,7 +768,8 @@ def test_range_powers_are_checked_by_name(name):
 
 @pytest.mark.parametrize("name", ["layout_type_fit", "layout_floor_anchor",
                                   "layout_ceiling_anchor", "layout_floor_huber_low",
-                                  "layout_map_offset"])
+                                  "layout_map_offset", "layout_edge_snap",
+                                  "layout_edge_snap_ceiling"])
 def test_layout_post_options_are_checked_and_reach_the_predictor(name, tmp_path, monkeypatch):
     import griha.pipeline as pipeline
     from griha.geometry.fixtures import square_room, write_fixture_capture
@@ -788,6 +789,7 @@ def test_layout_post_options_are_checked_and_reach_the_predictor(name, tmp_path,
 
     class Layouts:  # stands in for the network; records the post-processing it was given
         type_fit_weight = floor_anchor = ceiling_anchor = floor_huber_low = map_offset = -1.0
+        edge_snap = edge_snap_ceiling = -1.0
 
         def predict(self, images):
             seen.append({a: getattr(self, a) for a in pipeline._LAYOUT_POST.values()})
