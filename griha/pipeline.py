@@ -522,7 +522,9 @@ class PlanOptions:
             the back end's choices that favour the farthest run of a wall
             (``wall_photo_offset="outer"``) were made for the network's lines, which lie
             about a pixel low; with ``wall_photo_offset="mean"`` too, -0.32 / +0.08 / -0.11
-            against the default (``mean`` alone -0.44 / +0.28 / -0.27). Off.
+            against the default (``mean`` alone -0.44 / +0.28 / -0.27). On the 30 held-out
+            floors per preset 2.5 gives +0.86 / -0.02 / +0.68
+            (``results/model_plans_edge_snap_heldout30.md``). Off.
         layout_edge_snap_ceiling: the same for the ceiling lines (``edge_snap_ceiling``):
             +0.09 / +0.00 / +0.00 points at 1.5, +0.23 / -0.06 / +0.05 at 2.5 on the
             selection set. Off.
