@@ -163,16 +163,15 @@ class PlanOptions:
             :func:`~griha.geometry.projection.camera_height_from_depth`; see
             :func:`~griha.geometry.projection.backproject_floor_edges`). Behind furniture a
             layout's floor pixel sees the furniture's front, and Algorithm 1's k-means then
-            puts the corner there. A photo left with fewer than 6 points or a quarter of its
-            points keeps them all, and so does one whose checked points give no corner (with a
-            warning). Table 3's 5 floors per preset (``python eval/tables.py -m
-            dataset=classrooms,offices,labs method=paper inputs=oracle,model
-            +options.paper_floor_check=0.07 results_dir=results/paper_floor_check``), area
-            MAPE classrooms / offices / labs: true depth and layouts 69.89 / 19.54 / 31.40 ->
-            2.91 / 10.02 / 28.70 % (no classroom lost; labs' benches line most walls), the
-            networks 32.88 / 19.31 / 36.17 -> 34.32 / 20.17 / 38.29 % (the depth network's
-            floor is too noisy for the test; 0.15: 33.65 / 20.15 / 36.14 %, a one-off). None
-            (default): the paper as published, every point.
+            puts the corner there. A photo left with fewer than 6 points keeps them all, and
+            so does one whose checked points give no corner (with a warning). Table 3's 5
+            floors per preset (``python eval/tables.py -m dataset=classrooms,offices,labs
+            method=paper inputs=oracle,model +options.paper_floor_check=0.07
+            results_dir=results/paper_floor_check``), area MAPE classrooms / offices / labs:
+            true depth and layouts 69.89 / 19.54 / 31.40 -> 2.92 / 10.02 / 27.08 % (no
+            classroom lost; the labs' benches line most walls), the networks 32.88 / 19.31 /
+            36.17 -> 33.81 / 18.58 / 38.11 % (the depth network's far floor is too noisy for
+            the test). None (default): the paper as published, every point.
         use_door_photos: floor-plane: door photos' boundaries also support walls.
         collinear_tolerance: metres; sides closer than this are snapped collinear.
         boundary_tolerance: metres; corners this close to the hull are aligned to it.
@@ -1738,7 +1737,7 @@ def observe_frames(
                         height_tolerance=options.paper_floor_check)
                     tries.append((xy[ok], ed[ok, 0]))
                 xy, ok = backproject_floor_edges(fl, ed, d, K, t, q)
-                if height is not None and len(tries[0][0]) < max(6, 0.25 * ok.sum()):
+                if height is not None and len(tries[0][0]) < 6:
                     tries = []  # furniture along all its walls: too few points left
                 tries.append((xy[ok], ed[ok, 0]))
             o.points, key = tries[0] if tries else (np.zeros((0, 2)), np.zeros(0))
