@@ -1679,9 +1679,9 @@ def observe_frames(
         lab = inputs.layouts[f.id]
         if lab.shape != (f.intrinsics.height, f.intrinsics.width):
             raise PipelineError(
-                f"{f.id}: layout is {lab.shape[1]}x{lab.shape[0]}, expected the image size "
-                f"{f.intrinsics.width}x{f.intrinsics.height}"
-            )
+                f"inputs: layout map of frame {f.id} is {lab.shape[1]}x{lab.shape[0]} px, the "
+                f"photo is planned at {f.intrinsics.width}x{f.intrinsics.height} (inputs made "
+                "from another view of the capture: use griha.pipeline.planning_view)")
         K, t, q = f.intrinsics.K, f.pose.t, f.pose.q
         cam = np.array([t[0], -t[2]])
         if method == "floorplane":
@@ -1721,9 +1721,11 @@ def observe_frames(
             edges = floor_boundary_edges(lab, "4")
             height = None
             if edges and options.paper_floor_check is not None:
-                height = _camera_heights(
-                    capture, {f.id: lab}, {f.id: d},
-                    "mode" if inputs.sources.get("depth") == "oracle" else "top")[f.id]
+                # stage 1's measurement where it made one (a floor estimated from depth)
+                height = (inputs.depth_heights[f.id] if f.id in inputs.depth_heights
+                          else _camera_heights(capture, {f.id: lab}, {f.id: d},
+                                               "mode" if inputs.sources.get("depth") == "oracle"
+                                               else "top")[f.id])
                 if height is None:
                     o.warnings.append(f"{f.id}: too few floor pixels with depth for the "
                                       "floor check (paper_floor_check); its points unchecked")
@@ -2639,14 +2641,6 @@ def make_plan(
         missing = sorted({f.id for f in capture.frames if f.kind == "corner"} - set(inputs.layouts))
         if missing:
             raise PipelineError(f"inputs: no layout for frame(s) {', '.join(missing[:5])}")
-        sized = [fid for fid, lab in inputs.layouts.items() if lab.shape != (
-            capture.frame(fid).intrinsics.height, capture.frame(fid).intrinsics.width)]
-        if sized:
-            f = capture.frame(sized[0]).intrinsics
-            raise PipelineError(
-                f"inputs: layout map of frame {sized[0]} is {inputs.layouts[sized[0]].shape[::-1]}"
-                f" px, the photo is planned at {f.width}x{f.height} (inputs made from another "
-                "view of the capture: use griha.pipeline.planning_view)")
     if method == "floorplane" and inputs.floor_y_source == "capture" and all(
             f.pose.t[1] <= inputs.room_floor_y.get(f.room, inputs.floor_y) for f in capture.frames):
         ys = [f.pose.t[1] for f in capture.frames]

@@ -258,10 +258,10 @@ class LayoutPredictor:
                 fitted = select_layout(boundary[k], probs[k], self.type_fit_weight, **anchor)
             else:
                 fitted = fit_layout(boundary[k], None, **anchor)
-            snap = {"floor": self.edge_snap, "ceiling": self.edge_snap_ceiling}
-            for surface, radius in snap.items():
-                if radius > 0:
-                    fitted = snap_to_edges(fitted, im, radius, (surface,), offset, sides=True)
+            if self.edge_snap > 0 or self.edge_snap_ceiling > 0:
+                fitted = snap_to_edges(fitted, im, {"floor": self.edge_snap,
+                                                    "ceiling": self.edge_snap_ceiling},
+                                       offset=offset, sides=True)
             out.append(LayoutPrediction(fitted.label_map(im.shape[:2], offset), boundary[k],
                                         corner[k], probs[k], fitted))  # fmt: skip
         return out

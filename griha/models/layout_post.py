@@ -499,19 +499,15 @@ def select_layout(
 
 def _bilinear(a: NDArray, u: NDArray, v: NDArray) -> NDArray:
     """``a`` (H, W, C) sampled bilinearly at ``(u, v)`` (any equal shapes), clamped to the image."""
-    h, w = a.shape[:2]
-    u = np.clip(u, 0.0, w - 1.000001)
-    v = np.clip(v, 0.0, h - 1.000001)
-    u0, v0 = np.floor(u).astype(np.int64), np.floor(v).astype(np.int64)
-    du, dv = (u - u0)[..., None], (v - v0)[..., None]
-    return ((a[v0, u0] * (1 - du) + a[v0, u0 + 1] * du) * (1 - dv)
-            + (a[v0 + 1, u0] * (1 - du) + a[v0 + 1, u0 + 1] * du) * dv)
+    return np.stack([ndimage.map_coordinates(a[..., ch], [v, u], order=1, mode="nearest",
+                                             output=np.float64)
+                     for ch in range(a.shape[2])], axis=-1)
 
 
 def snap_to_edges(
     layout: FittedLayout,
     image: NDArray[np.uint8],
-    radius: float,
+    radius: float | dict[str, float],
     surfaces: tuple[str, ...] = ("floor",),
     offset: tuple[float, float] = (0.0, 0.0),
     scale: int = 2,
@@ -541,7 +537,10 @@ def snap_to_edges(
     Args:
         layout: a fitted layout (lines in the maps' pixel coordinates).
         image: (H, W, 3) uint8 RGB photo the maps were predicted from.
-        radius: map pixels; the farthest either end of a line moves.
+        radius: map pixels; the farthest either end of a line moves. A dict gives it per
+            surface (``{"floor": 1.5, "ceiling": 2.5}``; its keys replace ``surfaces``), so
+            that both kinds of line are moved with one reading of the photo; 0 leaves a
+            surface's lines alone.
         surfaces: which lines to move: ``"floor"``, ``"ceiling"``.
         offset: ``(du, dv)`` map pixels by which the lines lie right of and below the
             photo's content (:meth:`FittedLayout.label_map`'s).
@@ -563,7 +562,12 @@ def snap_to_edges(
     """
     import cv2
 
-    if radius <= 0:
+    radii = dict(radius) if isinstance(radius, dict) else dict.fromkeys(surfaces, radius)
+    for surface in radii:
+        if surface not in ("floor", "ceiling"):
+            raise ValueError(f"surfaces: expected 'floor' or 'ceiling', got {surface!r}")
+    radii = {k: float(r) for k, r in radii.items() if r > 0}
+    if not radii:
         return layout
     im = np.asarray(image)
     if im.ndim != 3 or im.shape[2] != 3:
@@ -583,13 +587,11 @@ def snap_to_edges(
         return (u + 0.5) / scale - 0.5 + ou, (v + 0.5) / scale - 0.5 + ov
 
     walls = layout.wall_lines
-    shifts = np.arange(-radius * scale, radius * scale + 1e-9, step)
-    dl, dr = np.meshgrid(shifts, shifts, indexing="ij")
     out = {"floor": list(layout.floor_lines), "ceiling": list(layout.ceiling_lines)}
     moved = []
-    for surface in surfaces:
-        if surface not in out:
-            raise ValueError(f"surfaces: expected 'floor' or 'ceiling', got {surface!r}")
+    for surface, r in radii.items():
+        shifts = np.arange(-r * scale, r * scale + 1e-9, step)
+        dl, dr = np.meshgrid(shifts, shifts, indexing="ij")
         lines = out[surface]
         for i, line in enumerate(lines):
             if line is None:
